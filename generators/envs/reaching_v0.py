@@ -1,0 +1,314 @@
+"""Reaching-v0: a 7-DOF human arm tracks a point moving centre-out-centre through a layout of targets."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import gymnasium as gym
+import mujoco
+import numpy as np
+from gymnasium import spaces
+
+from generators.arm import (
+    JOINT_NAMES,
+    ArmIndex,
+    build_spec,
+    fingertip_position,
+    palm_down_error,
+    palm_normal,
+    solve_ik,
+)
+from generators.layouts import resolve_layout
+from generators.trajectory import Schedule, UnreachableLayoutError, build_schedule, check_reachable
+from schemas.layout import ArmGeometry, RewardWeights, Target, TargetLayout, Timing
+from schemas.task import TaskVariation
+
+OBSERVATION_SIZE = 42
+LOOKAHEAD_S = (0.1, 0.2)
+# Fixed observation scales (so the policy file needs no running statistics): errors are amplified because the
+# policy must resolve millimetres.
+ERROR_GAIN = 20.0
+LOOKAHEAD_GAIN = 5.0
+VELOCITY_GAIN = 0.1
+
+
+def reward_terms(
+    pos_err_m: float, action: np.ndarray, palm_err_rad: float, previous_action: np.ndarray, weights: RewardWeights
+) -> dict[str, float]:
+    """The reward's terms; reward = sum of the ``reward_*`` entries (each <= 0)."""
+    action_sq = float(np.dot(action, action))
+    change_sq = float(np.sum((action - previous_action) ** 2))
+    return {
+        "pos_err_m": pos_err_m,
+        "action_sq": action_sq,
+        "palm_err_rad": palm_err_rad,
+        "action_change_sq": change_sq,
+        "reward_position": -weights.b_position * pos_err_m,
+        "reward_action": -weights.c_action * action_sq,
+        "reward_palm": -weights.d_palm * palm_err_rad,
+        "reward_action_change": -weights.e_action_change * change_sq,
+    }
+
+
+class ReachingEnv(gym.Env):
+    """Track a point that moves centre-out-centre through a layout of targets at a desk.
+
+    The arm is ``generators/assets/arm.xml`` (7 hinge joints, position servos, gravity-compensated), scaled to an
+    ``ArmGeometry``. The moving point pauses at the layout's centre, moves out to a target along a straight path
+    (minimum-jerk speed by default), holds, comes back, and goes on to the next target.
+
+    ## Action space
+    ``Box(-1, 1, (7,))``: change of each joint's servo set-point, times ``action_scale_rad`` (0.05 rad) per
+    control step, in the order of ``generators.arm.JOINT_NAMES``. Set-points are clipped to the joint ranges.
+
+    ## Observation space (42 values)
+    | index | what | scale |
+    | --- | --- | --- |
+    | 0-6 | joint angles | rad |
+    | 7-13 | joint velocities | 0.1 rad/s |
+    | 14-20 | servo set-points | rad |
+    | 21-23 | fingertip, relative to the shoulder | m |
+    | 24-26 | moving point, relative to the shoulder | m |
+    | 27-29 | moving point velocity | m/s |
+    | 30-35 | point 0.1 s and 0.2 s ahead minus the point now | 5 x m |
+    | 36-38 | point minus fingertip | 20 x m |
+    | 39-41 | outward palm normal | unit vector |
+
+    Because the point (and where it is going) is observed, one policy tracks any layout, desk height and arm
+    it was trained over (``variation``): the study trained one policy per layout.
+
+    ## Reward
+    ``-(b * pos_err + c * |a|^2 + d * palm_err + e * |a - a_prev|^2)``: pos_err is the fingertip-to-point
+    distance (m), palm_err the angle between the palm normal and straight down (rad), the last term an action
+    smoothness term. Every term is in ``info`` (see ``reward_terms``).
+
+    ## Episode
+    Control at 100 Hz (timestep 2 ms, frame_skip 5). An episode visits ``target_order`` (default: every target
+    once) and is truncated when the schedule ends; it never terminates. At reset the arm starts at an inverse
+    kinematics posture with the fingertip on the centre.
+
+    ## Version history
+    v0: first version.
+    """
+
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
+
+    def __init__(
+        self,
+        layout: str | Path | TargetLayout = "circle8",
+        desk_height_m: float = 0.9,
+        arm: ArmGeometry | None = None,
+        timing: Timing | None = None,
+        reward_weights: RewardWeights | None = None,
+        target_order: list[int] | None = None,
+        variation: TaskVariation | None = None,
+        action_scale_rad: float = 0.05,
+        frame_skip: int = 5,
+        initial_noise_rad: float = 0.0,
+        render_mode: str | None = None,
+    ):
+        self.base_layout = resolve_layout(layout)
+        self.base_desk_height_m = float(desk_height_m)
+        self.base_arm = arm or ArmGeometry()
+        self.base_timing = timing or Timing()
+        self.reward_weights = reward_weights or RewardWeights()
+        self.target_order = target_order
+        self.variation = variation
+        self.action_scale_rad = float(action_scale_rad)
+        self.frame_skip = int(frame_skip)
+        self.initial_noise_rad = float(initial_noise_rad)
+        self.render_mode = render_mode
+        # fail now, not at the first reset, for a layout the arm cannot reach
+        check_reachable(self.base_layout, self.base_desk_height_m, self.base_arm)
+
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(len(JOINT_NAMES),), dtype=np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float64)
+
+        self._geometry: ArmGeometry | None = None
+        self._load_arm(self.base_arm)
+        self.dt = self.model.opt.timestep * self.frame_skip
+        self._ik_cache: dict[tuple, np.ndarray] = {}
+        self._renderer = None
+        self.layout = self.base_layout
+        self.desk_height_m = self.base_desk_height_m
+        self.timing = self.base_timing
+        self.schedule: Schedule | None = None
+
+    # -- set-up ---------------------------------------------------------------------------------------------
+    def _load_arm(self, geometry: ArmGeometry) -> None:
+        if geometry == self._geometry:
+            return
+        # each env compiles its own model: rendering moves the point's site in the model
+        self.model = build_spec(geometry).compile()
+        self.data = mujoco.MjData(self.model)
+        self.index = ArmIndex(self.model)
+        self._geometry = geometry
+        self._ik_cache = {}
+
+    def _sample_episode(self) -> tuple[ArmGeometry, TargetLayout, float, Timing, list[int] | None]:
+        """Arm, layout, desk height, timing and target order of the next episode."""
+        if self.variation is None:
+            return self.base_arm, self.base_layout, self.base_desk_height_m, self.base_timing, self.target_order
+        v, rng = self.variation, self.np_random
+        for _ in range(50):
+            scale = round(float(rng.uniform(*v.arm_scale)) / 0.02) * 0.02  # quantised: few distinct models
+            arm = self.base_arm.model_copy(
+                update={
+                    "upper_arm_m": round(self.base_arm.upper_arm_m * scale, 4),
+                    "forearm_m": round(self.base_arm.forearm_m * scale, 4),
+                    "hand_m": round(self.base_arm.hand_m * scale, 4),
+                }
+            )
+            height = float(rng.uniform(*v.desk_height_m))
+            time_scale = float(rng.uniform(*v.movement_time_scale))
+            timing = self.base_timing.model_copy(
+                update={"out_s": self.base_timing.out_s * time_scale, "back_s": self.base_timing.back_s * time_scale}
+            )
+            kind = rng.uniform()
+            if kind < v.base_layout_probability:
+                layout = self.base_layout
+            elif kind < v.base_layout_probability + v.free_points_probability:
+                layout = self._random_free_points(rng, arm)
+            else:
+                layout = TargetLayout.circle(
+                    n_targets=int(rng.integers(2, 9)),
+                    diameter_m=float(rng.uniform(*v.circle_diameter_m)),
+                    name="random-circle",
+                    centre_forward_m=float(rng.uniform(*v.centre_forward_m)),
+                    centre_left_m=float(rng.uniform(*v.centre_left_m)),
+                    first_angle_deg=float(rng.uniform(0, 360)),
+                )
+            try:
+                check_reachable(layout, height, arm)
+            except UnreachableLayoutError:
+                continue
+            ids = [t.id for t in layout.targets]
+            order = [int(i) for i in rng.choice(ids, size=v.targets_per_episode, replace=True)]
+            return arm, layout, height, timing, order
+        return self.base_arm, self.base_layout, self.base_desk_height_m, self.base_timing, self.target_order
+
+    @staticmethod
+    def _random_free_points(rng: np.random.Generator, arm: ArmGeometry) -> TargetLayout:
+        """A start near the body and targets anywhere in front: forward and across reaches, as in UE_ADL."""
+        reach = arm.reach_m
+        centre_forward = float(rng.uniform(0.15, 0.35))
+        centre_left = float(rng.uniform(-0.25, 0.1))
+        targets = []
+        for target_id in range(1, 4):
+            angle = rng.uniform(-math.radians(40), math.radians(80))  # from the right to across the body
+            distance = rng.uniform(0.3, 0.95) * reach
+            targets.append(
+                Target(
+                    id=target_id,
+                    offset_m=(
+                        float(distance * math.cos(angle) * 0.7),
+                        float(distance * math.sin(angle) * 0.7),
+                        float(rng.uniform(0.0, 0.15)),
+                    ),
+                )
+            )
+        return TargetLayout(
+            name="random-points", centre_forward_m=centre_forward, centre_left_m=centre_left, targets=tuple(targets)
+        )
+
+    def _initial_posture(self, start: np.ndarray) -> np.ndarray:
+        key = tuple(np.round(start, 4))
+        if key not in self._ik_cache:
+            q, _ = solve_ik(self.model, start)
+            self._ik_cache[key] = q
+        return self._ik_cache[key]
+
+    # -- gymnasium API --------------------------------------------------------------------------------------
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        arm, self.layout, self.desk_height_m, self.timing, order = self._sample_episode()
+        self._load_arm(arm)
+        self.schedule = build_schedule(self.layout, self.desk_height_m, arm, self.timing, order, dt=self.dt)
+        self.step_index = 0
+        q = self._initial_posture(self.schedule.point_pos_m[0]).copy()
+        if self.initial_noise_rad > 0:
+            q += self.np_random.normal(0.0, self.initial_noise_rad, size=q.shape)
+            q = np.clip(q, self.index.joint_low, self.index.joint_high)
+        mujoco.mj_resetData(self.model, self.data)
+        self.data.qpos[self.index.qpos_adr] = q
+        self.setpoint = q.copy()
+        self.data.ctrl[self.index.actuator_ids] = self.setpoint
+        mujoco.mj_forward(self.model, self.data)
+        self.previous_action = np.zeros(len(JOINT_NAMES))
+        return self._observation(), self._info_now()
+
+    def step(self, action):
+        action = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+        self.setpoint = np.clip(
+            self.setpoint + self.action_scale_rad * action, self.index.joint_low, self.index.joint_high
+        )
+        self.data.ctrl[self.index.actuator_ids] = self.setpoint
+        mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
+        self.step_index += 1
+        fingertip = fingertip_position(self.data, self.index)
+        point = self.schedule.point_pos_m[self.step_index]
+        pos_err = float(np.linalg.norm(fingertip - point))
+        palm_err = palm_down_error(palm_normal(self.data, self.index))
+        terms = reward_terms(pos_err, action, palm_err, self.previous_action, self.reward_weights)
+        reward = sum(value for key, value in terms.items() if key.startswith("reward_"))
+        self.previous_action = action
+        truncated = self.step_index >= len(self.schedule) - 1
+        info = self._info_now() | terms
+        return self._observation(), float(reward), False, truncated, info
+
+    def _info_now(self) -> dict:
+        s = self.schedule
+        return {
+            "time_s": float(s.time_s[self.step_index]),
+            "target_id": int(s.target_id[self.step_index]),
+            "phase": int(s.phase[self.step_index]),
+            "movement_index": int(s.movement_index[self.step_index]),
+        }
+
+    def _observation(self) -> np.ndarray:
+        s, i = self.schedule, self.step_index
+        q = self.data.qpos[self.index.qpos_adr]
+        qdot = self.data.qvel[self.index.dof_adr]
+        fingertip = fingertip_position(self.data, self.index)
+        point = s.point_pos_m[i]
+        ahead = [LOOKAHEAD_GAIN * (s.ahead(i, seconds) - point) for seconds in LOOKAHEAD_S]
+        return np.concatenate(
+            [
+                q,
+                VELOCITY_GAIN * qdot,
+                self.setpoint,
+                fingertip,
+                point,
+                s.point_vel_m_s[i],
+                *ahead,
+                ERROR_GAIN * (point - fingertip),
+                palm_normal(self.data, self.index),
+            ]
+        )
+
+    # -- recording helpers used by the rollout --------------------------------------------------------------
+    def joint_angles_rad(self) -> np.ndarray:
+        return self.data.qpos[self.index.qpos_adr].copy()
+
+    def fingertip_m(self) -> np.ndarray:
+        return fingertip_position(self.data, self.index).copy()
+
+    def point_m(self) -> np.ndarray:
+        return self.schedule.point_pos_m[self.step_index].copy()
+
+    def render(self):
+        if self.render_mode != "rgb_array":
+            return None
+        if self._renderer is None:
+            self._renderer = mujoco.Renderer(self.model, 480, 640)
+        shoulder = self.data.xpos[self.index.shoulder_body]
+        self.model.site_pos[self.index.point_site] = shoulder + self.point_m()
+        mujoco.mj_forward(self.model, self.data)
+        self._renderer.update_scene(self.data, camera="side_view")
+        return self._renderer.render()
+
+    def close(self):
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
