@@ -11,7 +11,7 @@ import numpy as np
 
 from schemas.layout import ArmGeometry, TargetLayout, Timing
 
-PHASE_PAUSE, PHASE_OUT, PHASE_HOLD, PHASE_BACK = 0, 1, 2, 3
+PHASE_PAUSE, PHASE_OUT, PHASE_BACK, PHASE_HOLD = 0, 1, 2, 3
 PHASE_NAMES = {PHASE_PAUSE: "pause", PHASE_OUT: "out", PHASE_HOLD: "hold", PHASE_BACK: "back"}
 
 #: Fraction of the straight-arm reach the moving point may ask for (a fully straight arm is singular).

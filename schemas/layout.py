@@ -117,7 +117,7 @@ class TargetLayout(_Strict):
         for i in range(n_targets):
             angle = math.radians(first_angle_deg + 360.0 * i / n_targets)
             dx, dy = radius * math.cos(angle), radius * math.sin(angle)
-            targets.append(Target(id=i + 1, offset_m=(round(dx, 6), round(dy, 6), 0.0)))
+            targets.append(Target(id=i + 1, offset_m=(round(dx, 9), round(dy, 9), 0.0)))
         return cls(
             name=name or (f"circle{n_targets}" if diameter_m == 0.5 else f"circle{n_targets}-d{diameter_m:g}"),
             centre_forward_m=centre_forward_m,

@@ -1,0 +1,3 @@
+from generators.reaching import main
+
+raise SystemExit(main())

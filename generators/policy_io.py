@@ -1,0 +1,58 @@
+"""Loading a trained policy (and its provenance) with a clear error for a missing, corrupt or foreign file."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import zipfile
+from pathlib import Path
+
+from pydantic import ValidationError
+
+from schemas.policy import PolicyProvenance
+
+
+class PolicyError(ValueError):
+    """A policy file that cannot be used."""
+
+
+def provenance_path(policy_path: Path) -> Path:
+    return policy_path.with_suffix(".provenance.json")
+
+
+def load_policy(policy_path: Path, expected_observation_size: int):
+    """The SAC policy in ``policy_path`` and its provenance (as a dict; ``None`` if it has no provenance file).
+
+    The file's SHA-256 is checked against its provenance, so a policy changed after it was evaluated is refused.
+    """
+    from stable_baselines3 import SAC
+
+    policy_path = Path(policy_path)
+    if not policy_path.is_file():
+        raise PolicyError(f"policy file {policy_path} does not exist")
+    if not zipfile.is_zipfile(policy_path):
+        raise PolicyError(f"policy file {policy_path} is not a stable-baselines3 zip (corrupt or another format)")
+    provenance = None
+    prov_path = provenance_path(policy_path)
+    if prov_path.is_file():
+        try:
+            provenance = PolicyProvenance.model_validate(json.loads(prov_path.read_text()))
+        except (json.JSONDecodeError, ValidationError) as error:
+            raise PolicyError(f"policy provenance {prov_path} is invalid:\n{error}") from error
+        digest = hashlib.sha256(policy_path.read_bytes()).hexdigest()
+        if digest != provenance.policy_sha256:
+            raise PolicyError(
+                f"policy file {policy_path} does not match its provenance {prov_path} "
+                f"(sha256 {digest[:12]}... != {provenance.policy_sha256[:12]}...): it was changed or corrupted"
+            )
+    try:
+        model = SAC.load(policy_path, device="cpu")
+    except Exception as error:  # SB3 raises many kinds for a damaged zip; all mean the same to a user
+        raise PolicyError(f"policy file {policy_path} could not be loaded: {type(error).__name__}: {error}") from None
+    size = model.observation_space.shape
+    if size != (expected_observation_size,):
+        raise PolicyError(
+            f"policy file {policy_path} expects observations of shape {size}, this env gives "
+            f"({expected_observation_size},): it was trained for another environment version"
+        )
+    return model, (provenance.model_dump(mode="json", exclude={"learning_curve"}) if provenance else None)
