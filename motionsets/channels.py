@@ -1,0 +1,104 @@
+"""The channel names of motionsets datasets (the contract, see DEVELOPERS.md) and their descriptions.
+
+Every angle is in degrees and follows :data:`ANGLE_CONVENTION` (right arm; world/thorax frame x forward,
+y left, z up; shoulder chain flexion -> abduction -> rotation, intrinsic Cardan angles; positive = forward
+flexion, abduction, internal rotation, elbow flexion, pronation, wrist flexion, ulnar deviation; zero posture:
+arm hanging, elbow straight, palm facing the body). Positions are in metres relative to the shoulder joint
+centre in the same frame.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+
+from schemas import ChannelSpec
+
+#: Name of the joint-angle convention every angle channel follows (written into each manifest).
+ANGLE_CONVENTION = "motionsets-arm-v1"
+#: Convention of the position channels.
+POSITION_CONVENTION = "shoulder-centred thorax frame: x forward, y left, z up (m)"
+
+TIME = "time_s"
+SHOULDER_FLEXION = "shoulder_flexion_deg"
+SHOULDER_ABDUCTION = "shoulder_abduction_deg"
+SHOULDER_ROTATION = "shoulder_rotation_deg"
+ELBOW_FLEXION = "elbow_flexion_deg"
+FOREARM_PRONATION = "forearm_pronation_deg"
+WRIST_FLEXION = "wrist_flexion_deg"
+WRIST_DEVIATION = "wrist_deviation_deg"
+FINGERTIP_POS = "fingertip_pos_m"
+POINT_POS = "point_pos_m"
+TARGET_ID = "target_id"
+PHASE = "phase"
+ACTION = "action"
+
+#: Benchmark inputs: the shoulder's 3 angles.
+SHOULDER_CHANNELS: tuple[str, ...] = (SHOULDER_FLEXION, SHOULDER_ABDUCTION, SHOULDER_ROTATION)
+#: Benchmark outputs: the elbow's 2 angles.
+ELBOW_CHANNELS: tuple[str, ...] = (ELBOW_FLEXION, FOREARM_PRONATION)
+WRIST_CHANNELS: tuple[str, ...] = (WRIST_FLEXION, WRIST_DEVIATION)
+#: The 7 joint angles, proximal to distal.
+JOINT_ANGLE_CHANNELS: tuple[str, ...] = SHOULDER_CHANNELS + ELBOW_CHANNELS + WRIST_CHANNELS
+#: Channels every dataset (synthetic or real) has.
+COMMON_CHANNELS: tuple[str, ...] = (TIME,) + JOINT_ANGLE_CHANNELS
+#: Channels synthetic data adds.
+SYNTHETIC_EXTRA_CHANNELS: tuple[str, ...] = (FINGERTIP_POS, POINT_POS, TARGET_ID, PHASE, ACTION)
+SYNTHETIC_CHANNELS: tuple[str, ...] = COMMON_CHANNELS + SYNTHETIC_EXTRA_CHANNELS
+
+PHASE_NAMES: dict[int, str] = {0: "pause", 1: "out", 2: "back"}
+
+
+def _angle(name: str, what: str) -> ChannelSpec:
+    return ChannelSpec(name=name, unit="deg", description=what, convention=ANGLE_CONVENTION)
+
+
+#: Description of every standard channel, by name.
+STANDARD_CHANNELS: dict[str, ChannelSpec] = {
+    c.name: c
+    for c in (
+        ChannelSpec(name=TIME, unit="s", description="time since the episode's first frame"),
+        _angle(SHOULDER_FLEXION, "shoulder flexion (+) / extension (-)"),
+        _angle(SHOULDER_ABDUCTION, "shoulder abduction (+, arm away from the body) / adduction (-)"),
+        _angle(SHOULDER_ROTATION, "shoulder internal (+) / external (-) rotation"),
+        _angle(ELBOW_FLEXION, "elbow flexion (+), 0 = straight"),
+        _angle(FOREARM_PRONATION, "forearm pronation (+) / supination (-), 0 = palm facing the body"),
+        _angle(WRIST_FLEXION, "wrist flexion (+, palm-ward) / extension (-)"),
+        _angle(WRIST_DEVIATION, "wrist ulnar (+) / radial (-) deviation"),
+        ChannelSpec(
+            name=FINGERTIP_POS,
+            unit="m",
+            shape=[3],
+            description="middle fingertip position",
+            convention=POSITION_CONVENTION,
+        ),
+        ChannelSpec(
+            name=POINT_POS,
+            unit="m",
+            shape=[3],
+            description="position of the moving point the arm tracks",
+            convention=POSITION_CONVENTION,
+        ),
+        ChannelSpec(name=TARGET_ID, unit="1", dtype="int64", description="target being reached, 0 = centre"),
+        ChannelSpec(name=PHASE, unit="1", dtype="int64", description="0 pause, 1 out, 2 back"),
+        ChannelSpec(
+            name=ACTION,
+            unit="1",
+            shape=[7],
+            dtype="float32",
+            description="policy action (normalised actuator controls in [-1, 1]), joints proximal to distal",
+        ),
+    )
+}
+
+
+def spec(name: str) -> ChannelSpec:
+    """The standard description of channel ``name`` (KeyError listing the known names otherwise)."""
+    try:
+        return STANDARD_CHANNELS[name]
+    except KeyError:
+        raise KeyError(f"{name!r} is not a standard channel; known: {', '.join(STANDARD_CHANNELS)}") from None
+
+
+def specs(names: Iterable[str]) -> list[ChannelSpec]:
+    """Standard descriptions of ``names``, in that order."""
+    return [spec(n) for n in names]
