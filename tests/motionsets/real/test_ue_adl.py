@@ -1,0 +1,156 @@
+"""The UE_ADL importer: on files written here (new subjects), bad input, and the real database when present."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from motionsets.real import RealDataImportError, ue_adl
+from tests.motionsets.real.conftest import HEADER, real_ue_adl_dir, trial_curves, write_table, write_trial
+
+
+def test_subject_table_is_read_in_metres(fake_db):
+    root, subjects, _ = fake_db
+    table = ue_adl.read_subjects(root)
+    assert sorted(table) == subjects  # the planned row without measurements is skipped
+    s = table["XYZ901"]
+    assert s.height_m == 1.70 and s.mass_kg == 60.0
+    assert s.upper_arm_m("left") == pytest.approx(0.300) and s.forearm_m("left") == pytest.approx(0.240)
+    assert s.upper_arm_m("right") == pytest.approx(0.305) and s.forearm_m("right") == pytest.approx(0.245)
+    assert s.start_hand == "right" and table["XYZ902"].start_hand == "left"
+    assert s.task_order == ["reach_forward", "reach_across", "drink", "comb_hair"]
+
+
+def test_import_of_new_subjects_gives_episodes_with_metadata(fake_db):
+    root, subjects, flipped = fake_db
+    result = ue_adl.import_ue_adl(root)
+    assert result.problems == []
+    assert len(result.episodes) == 6 * 2 * 2 * 3
+    ep = next(e for e in result.episodes if e.meta.episode_id == "XYZ902_AL3")
+    assert (ep.meta.subject, ep.meta.task, ep.meta.side, ep.meta.trial, ep.meta.source) == (
+        "XYZ902",
+        "reach_across",
+        "left",
+        3,
+        "real",
+    )
+    raw = np.loadtxt(root / "XYZ902" / "XYZ902AL3angles.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(ep["elbow_flexion_deg"], raw[:, 7])
+    np.testing.assert_array_equal(ep["shoulder_abduction_deg"], raw[:, 4])
+    np.testing.assert_allclose(ep["time_s"][:3], [0.0, 0.01, 0.02])
+    assert result.counts()["XYZ903"] == {"AL": 3, "AR": 3, "FL": 3, "FR": 3}
+
+
+def test_opposite_sign_subject_is_found_from_the_data_and_corrected(fake_db):
+    root, _, flipped = fake_db
+    result = ue_adl.import_ue_adl(root, anomalies="correct")
+    found = {(a.subject, a.channel) for a in result.anomalies}
+    assert found == {(flipped, "shoulder_flexion_deg"), (flipped, "forearm_pronation_deg")}
+    ep = next(e for e in result.episodes if e.meta.episode_id == f"{flipped}_FR1")
+    raw = np.loadtxt(root / flipped / f"{flipped}FR1angles.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(ep["shoulder_flexion_deg"], -raw[:, 5])  # corrected to the majority's sign
+    assert ep.meta.extra["sign_corrected"] == "forearm_pronation_deg,shoulder_flexion_deg"
+    kept = ue_adl.import_ue_adl(root, anomalies="keep")
+    ep = next(e for e in kept.episodes if e.meta.episode_id == f"{flipped}_FR1")
+    np.testing.assert_array_equal(ep["shoulder_flexion_deg"], raw[:, 5])
+    assert "sign_anomaly" in ep.meta.extra
+    dropped = ue_adl.import_ue_adl(root, anomalies="drop")
+    assert flipped not in {e.meta.subject for e in dropped.episodes}
+
+
+def test_bad_files_are_reported_with_file_and_line_and_the_rest_is_imported(fake_db):
+    root, _, _ = fake_db
+    rng = np.random.default_rng(0)
+    # missing column
+    write_trial(
+        root / "XYZ901" / "XYZ901FR9angles.csv", trial_curves("F", 20, rng)[:, :10], header=HEADER[:10]
+    )
+    # subject missing from the table
+    write_trial(root / "XYZ950" / "XYZ950FR1angles.csv", trial_curves("F", 20, rng))
+    # non-numeric cell on data row 4 (file line 5)
+    bad = root / "XYZ902" / "XYZ902FR9angles.csv"
+    write_trial(bad, trial_curves("F", 20, rng))
+    lines = bad.read_text().splitlines()
+    cells = lines[4].split(",")
+    cells[7] = "n/a"
+    lines[4] = ",".join(cells)
+    bad.write_text("\n".join(lines) + "\n")
+    # empty trial: header only
+    write_trial(root / "XYZ903" / "XYZ903AR9angles.csv", np.zeros((0, 11)))
+    result = ue_adl.import_ue_adl(root)
+    messages = [str(p) for p in result.problems]
+    assert len(result.episodes) == 72  # every good file still imported
+    assert any(
+        "XYZ901FR9angles.csv:1: missing column(s) ['wrist radial-ulnar deviation']" in m for m in messages
+    )
+    assert any("XYZ950FR1angles.csv: subject XYZ950 is not in ADLinfo.xlsx" in m for m in messages)
+    assert any(
+        "XYZ902FR9angles.csv:5: column 'elbow flexion-extension': non-numeric value 'n/a'" in m
+        for m in messages
+    )
+    assert any("XYZ903AR9angles.csv: empty trial" in m for m in messages)
+    with pytest.raises(RealDataImportError, match=r"XYZ902FR9angles.csv:5"):
+        ue_adl.read_trial(bad, ue_adl.read_subjects(root))
+
+
+def test_bad_subject_row_names_the_excel_row(tmp_path):
+    write_table(
+        tmp_path / "ADLinfo.xlsx",
+        ["XYZ901"],
+        extra_rows=[["XYZ902", 30, "M", "tall", 70, "No", "No", 1, 300, 250, 300, 250, "R"]],
+    )
+    with pytest.raises(RealDataImportError, match=r"ADLinfo.xlsx:3: subject XYZ902: height_m: not a number"):
+        ue_adl.read_subjects(tmp_path)
+    problems = []
+    assert list(ue_adl.read_subjects(tmp_path, problems)) == ["XYZ901"]
+    assert len(problems) == 1
+
+
+def test_run_publishes_the_dataset_with_licence_source_and_anomalies(fake_db, tmp_path):
+    import motionsets
+
+    root, _, flipped = fake_db
+    path = ue_adl.run(ue_adl.UEADLConfig(real_dir=str(root), root=str(tmp_path / "data"), version="1.0.0"))
+    ds = motionsets.load(path)
+    m = ds.manifest
+    assert (m.dataset_id, m.version, m.license, m.angle_convention) == ("ue-adl", "1.0.0", "MIT", "ue-adl-v1")
+    assert m.provenance.source.license == "MIT"
+    assert "github.com/MiaH-kin/UE_ADLdatabase" in m.provenance.source.url
+    assert m.counts.n_episodes == 72
+    assert [a["subject"] for a in m.variation["convention_anomalies"]] == [flipped, flipped]
+    assert "negated" in m.description
+    assert m.variation["subjects"]["XYZ901"]["right_upper_arm_m"] == pytest.approx(0.305)
+    assert len(ds.filter(subject="XYZ901", task="reach_forward", side="right").episodes) == 3
+    with pytest.raises(motionsets.DatasetExistsError):
+        ue_adl.run(ue_adl.UEADLConfig(real_dir=str(root), root=str(tmp_path / "data"), version="1.0.0"))
+
+
+def test_cli_writes_the_dataset(fake_db, tmp_path, capsys):
+    root, _, _ = fake_db
+    rc = ue_adl.main(["--real-dir", str(root), "--root", str(tmp_path / "d"), "--version", "1.0.0"])
+    assert rc == 0
+    out = capsys.readouterr().out
+    assert "wrote" in out and "72 episodes" in out and "anomaly: XYZ904 shoulder_flexion_deg" in out
+
+
+@pytest.mark.skipif(
+    real_ue_adl_dir() is None, reason="UE_ADLdatabase not present (set MOTIONSETS_UE_ADL_DIR)"
+)
+def test_real_database_imports_completely_and_finds_the_opposite_sign_subject():
+    result = ue_adl.import_ue_adl(real_ue_adl_dir())
+    assert result.problems == []
+    assert len(result.subjects) >= 12 and len(result.episodes) == 481
+    assert len({e.meta.subject for e in result.episodes}) == 12
+    flagged = {(a.subject, a.channel) for a in result.anomalies}
+    assert ("ADL009", "shoulder_flexion_deg") in flagged
+    assert {a.subject for a in result.anomalies} == {"ADL009"}
+    right_reaches = [
+        e
+        for e in result.episodes
+        if e.meta.side == "right" and e.meta.task in ("reach_forward", "reach_across")
+    ]
+    assert len(right_reaches) == 120
+    # after correction every subject's forward reach raises the arm: flexion increases from onset to offset
+    for e in right_reaches:
+        if e.meta.task == "reach_forward":
+            assert e["shoulder_flexion_deg"][-1] > e["shoulder_flexion_deg"][0], e.meta.episode_id
