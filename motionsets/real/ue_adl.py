@@ -267,7 +267,7 @@ def read_subjects(
                     except (TypeError, ValueError):
                         bad.append(f"{key}: not a number ({v!r})")
                         continue
-                    rec[key] = x / 1000.0 if key.endswith("_arm_m") or key.endswith("forearm_m") else x
+                    rec[key] = x / 1000.0 if key.endswith(("_arm_m", "forearm_m")) else x
                 hand = str(row[idx["start_hand"]] or "").strip().upper()[:1]
                 if hand not in SIDES:
                     bad.append(f"start_hand: expected R or L, got {row[idx['start_hand']]!r}")
@@ -287,8 +287,7 @@ def read_subjects(
                     out[sid] = SubjectInfo(**rec)
                 except ValueError as err:
                     msgs = "; ".join(
-                        f"{'.'.join(map(str, e['loc']))}: {e['msg']}"
-                        for e in getattr(err, "errors", list)()
+                        f"{'.'.join(map(str, e['loc']))}: {e['msg']}" for e in getattr(err, "errors", list)()
                     ) or str(err)
                     collect.append(ImportProblem.at(path, f"subject {sid}: {msgs}", rownum))
     if problems is None and len(collect) > n_before:
@@ -580,13 +579,17 @@ class UEADLConfig(BaseModel):
 def _description(result: UEADLImport, anomalies: str) -> str:
     n_sub = len({e.meta.subject for e in result.episodes})
     lines = [
-        f"UE_ADLdatabase (Huang, San Francisco State University; MIT): {len(result.episodes)} trials of "
-        f"{n_sub} subjects, Vicon 100 Hz, onset to offset, 10 Hz low-pass; tasks reach_forward, reach_across, "
-        "drink, comb_hair; both arms (left arms kept with side='left', not mirrored: the angles are "
-        "anatomical with the same signs for both sides).",
-        "Angles in the database's convention ue-adl-v1 (see motionsets.conventions): shoulder_flexion_deg = "
-        "elevation above the horizontal, shoulder_abduction_deg = horizontal adduction (+), shoulder_rotation_deg "
-        "= external rotation (+), forearm_pronation_deg = supination (+).",
+        (
+            f"UE_ADLdatabase (Huang, San Francisco State University; MIT): {len(result.episodes)} trials of "
+            f"{n_sub} subjects, Vicon 100 Hz, onset to offset, 10 Hz low-pass; tasks reach_forward, reach_across, "
+            "drink, comb_hair; both arms (left arms kept with side='left', not mirrored: the angles are "
+            "anatomical with the same signs for both sides)."
+        ),
+        (
+            "Angles in the database's convention ue-adl-v1 (see motionsets.conventions): shoulder_flexion_deg = "
+            "elevation above the horizontal, shoulder_abduction_deg = horizontal adduction (+), shoulder_rotation_deg "
+            "= external rotation (+), forearm_pronation_deg = supination (+)."
+        ),
     ]
     if result.anomalies:
         desc = ", ".join(f"{a.subject} {a.channel} (score {a.log_rms_ratio})" for a in result.anomalies)

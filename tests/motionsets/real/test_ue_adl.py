@@ -22,7 +22,7 @@ def test_subject_table_is_read_in_metres(fake_db):
 
 
 def test_import_of_new_subjects_gives_episodes_with_metadata(fake_db):
-    root, subjects, flipped = fake_db
+    root, _, _ = fake_db
     result = ue_adl.import_ue_adl(root)
     assert result.problems == []
     assert len(result.episodes) == 6 * 2 * 2 * 3
