@@ -1,0 +1,163 @@
+"""Figures of a dataset card: joint-angle curves per target (or per task), one PNG per group.
+
+Matplotlib is imported inside :func:`render_figures` (it is slow to import and only cards need it), through
+its object API (``Figure`` + Agg canvas): no pyplot state, no display needed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from motionsets.cards.stats import DatasetStats
+from motionsets.channels import FINGERTIP_POS, POINT_POS, TARGET_ID, TIME
+
+#: At most this many movements are drawn per group (evenly spaced over the group), to keep figures legible.
+MAX_CURVES = 30
+#: Colour per joint (shoulder blues, elbow/forearm oranges, wrist greens).
+JOINT_COLOURS = {
+    "shoulder_flexion_deg": "#1f4e9c",
+    "shoulder_abduction_deg": "#3b7dd8",
+    "shoulder_rotation_deg": "#7fb0f0",
+    "elbow_flexion_deg": "#c0560f",
+    "forearm_pronation_deg": "#f08c3b",
+    "wrist_flexion_deg": "#2e7d32",
+    "wrist_deviation_deg": "#66bb6a",
+}
+
+
+@dataclass(frozen=True)
+class FigureRef:
+    """One figure beside the card: its path relative to the card, and its caption."""
+
+    key: str
+    path: str
+    caption: str
+
+
+def _segments(episodes, stats: DatasetStats, key: str) -> list[tuple[object, slice]]:
+    """(episode, frame slice) of every movement of group ``key``."""
+    out: list[tuple[object, slice]] = []
+    if stats.group_by == "target":
+        k = int(key.removeprefix("target-"))
+        for ep in episodes:
+            m = np.asarray(ep.channels[TARGET_ID]) == k
+            if not m.any():
+                continue
+            edges = np.flatnonzero(np.diff(np.concatenate([[0], m.astype(np.int8), [0]])))
+            out.extend((ep, slice(int(a), int(b))) for a, b in zip(edges[::2], edges[1::2], strict=True))
+    elif stats.group_by == "target_id":
+        k = int(key.removeprefix("target-"))
+        out = [(ep, slice(None)) for ep in episodes if ep.meta.target_id == k]
+    else:
+        task = key.removeprefix("task-")
+        out = [(ep, slice(None)) for ep in episodes if ep.meta.task == task]
+    return out
+
+
+def figure_groups(stats: DatasetStats) -> list:
+    """The groups that get a figure: all but the centre pauses of target-grouped data."""
+    return [g for g in stats.groups if not (stats.group_by == "target" and g.key == "target-0")]
+
+
+def figure_path(key: str, figures_dirname: str) -> str:
+    return f"{figures_dirname}/joint_angles_{key}.png"
+
+
+def figure_caption(group, n_shown: int, stats: DatasetStats) -> str:
+    what = "movement" if stats.group_by == "target" else "episode"
+    if group.n_movements == 1:
+        return f"Joint angles, {group.label}: its 1 {what}"
+    shown = (
+        f"all {group.n_movements}" if n_shown == group.n_movements else f"{n_shown} of {group.n_movements}"
+    )
+    return f"Joint angles, {group.label}: {shown} {what}s (thin), their mean (thick)"
+
+
+def n_shown(group) -> int:
+    return min(group.n_movements, MAX_CURVES)
+
+
+def render_figures(
+    episodes, stats: DatasetStats, out_dir: Path, figures_dirname: str, title: str
+) -> list[FigureRef]:
+    """Write one PNG per group under ``out_dir/figures_dirname`` and return their references."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    refs: list[FigureRef] = []
+    fig_dir = out_dir / figures_dirname
+    fig_dir.mkdir(parents=True, exist_ok=True)
+    with_paths = all(FINGERTIP_POS in ep.channels and POINT_POS in ep.channels for ep in episodes)
+    for group in figure_groups(stats):
+        segs = _segments(episodes, stats, group.key)
+        if len(segs) > MAX_CURVES:
+            pick = np.linspace(0, len(segs) - 1, MAX_CURVES).round().astype(int)
+            segs = [segs[i] for i in pick]
+        channels = stats.angle_channels
+        n_panels = len(channels) + (1 if with_paths else 0)
+        ncols = min(n_panels, 4)
+        nrows = int(np.ceil(n_panels / ncols))
+        fig = Figure(figsize=(3.4 * ncols, 2.8 * nrows + 0.6), dpi=100, layout="constrained")
+        FigureCanvasAgg(fig)
+        axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
+        for ax, ch in zip(axes, channels, strict=False):
+            colour = JOINT_COLOURS.get(ch, "#444444")
+            curves = []
+            for ep, sl in segs:
+                t = np.asarray(ep.channels[TIME], float)[sl]
+                y = np.asarray(ep.channels[ch], float)[sl]
+                t = t - t[0]
+                ax.plot(t, y, color=colour, alpha=0.35, linewidth=0.8)
+                curves.append((t, y))
+            n = min(len(y) for _, y in curves)
+            mean = np.mean([y[:n] for _, y in curves], axis=0)
+            ax.plot(curves[0][0][:n], mean, color=colour, linewidth=2.2)
+            ax.set_title(ch.removesuffix("_deg").replace("_", " "), fontsize=10)
+            ax.set_xlabel(
+                "time from movement start (s)" if stats.group_by == "target" else "time (s)", fontsize=8
+            )
+            ax.set_ylabel("angle (deg)", fontsize=8)
+            ax.tick_params(labelsize=8)
+            ax.grid(True, alpha=0.3)
+        used = len(channels)
+        if with_paths:
+            ax = axes[used]
+            for i, (ep, sl) in enumerate(segs):
+                tip = np.asarray(ep.channels[FINGERTIP_POS], float)[sl]
+                pt = np.asarray(ep.channels[POINT_POS], float)[sl]
+                ax.plot(
+                    pt[:, 1],
+                    pt[:, 0],
+                    color="#999999",
+                    linewidth=2.5,
+                    alpha=0.5,
+                    label="moving point" if i == 0 else None,
+                )
+                ax.plot(
+                    tip[:, 1],
+                    tip[:, 0],
+                    color="#8e24aa",
+                    linewidth=0.8,
+                    alpha=0.6,
+                    label="fingertip" if i == 0 else None,
+                )
+            ax.set_title("top view of the fingertip path", fontsize=10)
+            ax.set_xlabel("y, left (m)", fontsize=8)
+            ax.set_ylabel("x, forward (m)", fontsize=8)
+            ax.invert_xaxis()  # seen from above with x forward up the page, +y (left) is on the left
+            ax.set_aspect("equal", adjustable="datalim")
+            ax.tick_params(labelsize=8)
+            ax.grid(True, alpha=0.3)
+            ax.legend(fontsize=7, loc="best")
+            used += 1
+        for ax in axes[used:]:
+            ax.set_axis_off()
+        fig.suptitle(f"{title}: {group.label}", fontsize=12)
+        rel = figure_path(group.key, figures_dirname)
+        # No timestamp in the PNG metadata: the same data gives the same bytes.
+        fig.savefig(out_dir / rel, format="png", metadata={"Software": None})
+        refs.append(FigureRef(key=group.key, path=rel, caption=figure_caption(group, len(segs), stats)))
+    return refs
