@@ -1,0 +1,315 @@
+"""Render the leaderboard: Markdown tables from the result records, and the study's four figures.
+
+Every number shown is read from the records (``results/*.json``) or the cached predictions (``cache/*.npz``).
+"""
+
+from __future__ import annotations
+
+import os
+from collections import defaultdict
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from motionsets.bench.scenarios import SCENARIOS, BenchData
+from schemas import BenchmarkResult
+
+__all__ = ["render"]
+
+BEST_MODEL = "cnn_lstm"
+SCENARIO_ORDER = list(SCENARIOS)
+MODEL_LABEL = {"mean_posture": "mean posture", "ridge": "ridge", "mlp": "MLP", "rbf": "RBF network",
+               "cnn_lstm": "CNN-LSTM"}
+SCEN_COLOR = {"human-avg": "#1f77b4", "drl": "#d62728", "human-sparse": "#7f7f7f", "hybrid": "#2ca02c",
+              "hybrid-all": "#9467bd", "synthetic-circle8": "#ff7f0e"}
+
+
+def _fmt(m: dict[str, float], k: str, nd: int = 2) -> str:
+    return f"{m[k]:.{nd}f}" if k in m else "—"
+
+
+def _pm(m: dict[str, float], k: str) -> str:
+    if k not in m:
+        return "—"
+    return f"{m[k]:.2f} ± {m.get(k + '_std_subjects', 0):.2f} ({m.get(k + '_std_seeds', 0):.2f})"
+
+
+def _per_key(m: dict[str, float], metric: str) -> dict[str, float]:
+    pre = metric + "@"
+    return {k[len(pre):]: v for k, v in m.items() if k.startswith(pre) and ">" not in k}
+
+
+def _by(results: dict[str, BenchmarkResult]):
+    d = {}
+    for rec in results.values():
+        d[(rec.scenario, rec.model, rec.config.get("reference", "?"))] = rec
+    return d
+
+
+def _atomic_fig(fig, path: Path) -> None:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.stem + ".tmp.png")
+    fig.savefig(tmp, dpi=110, bbox_inches="tight")
+    os.replace(tmp, path)
+
+
+def _fig_per_subject(by, ref: str, path: Path) -> bool:
+    import matplotlib.pyplot as plt
+
+    scen = [s for s in ("human-avg", "drl", "hybrid-all") if (s, BEST_MODEL, ref) in by]
+    if not scen:
+        return False
+    subjects = sorted(_per_key(by[(scen[0], BEST_MODEL, ref)].metrics, "elbow_rmse_deg"))
+    fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(subjects) + 2), 3.8))
+    w = 0.8 / len(scen)
+    for i, s in enumerate(scen):
+        per = _per_key(by[(s, BEST_MODEL, ref)].metrics, "elbow_rmse_deg")
+        x = np.arange(len(subjects)) + (i - (len(scen) - 1) / 2) * w
+        ax.bar(x, [per.get(k, np.nan) for k in subjects], w, label=s, color=SCEN_COLOR.get(s))
+    ax.set_xticks(np.arange(len(subjects)), subjects, rotation=45, ha="right")
+    ax.set_ylabel("elbow RMSE (deg, mean of 2 joints)")
+    ax.set_title(f"CNN-LSTM per test subject ({ref} angles) — cf. study Fig. 8")
+    ax.legend(frameon=False, ncol=len(scen))
+    ax.grid(axis="y", alpha=0.3)
+    _atomic_fig(fig, path)
+    plt.close(fig)
+    return True
+
+
+def _fig_cross_subject(by, ref: str, path: Path) -> bool:
+    import matplotlib.pyplot as plt
+
+    scen = [s for s in ("human-sparse", "hybrid") if (s, BEST_MODEL, ref) in by]
+    if not scen:
+        return False
+    data = {}
+    for s in scen:
+        m = by[(s, BEST_MODEL, ref)].metrics
+        g = defaultdict(list)
+        for k, v in m.items():
+            if k.startswith("elbow_rmse_deg@") and ">" in k:
+                tr, _ = k[len("elbow_rmse_deg@"):].split(">")
+                g[tr].append(v)
+        data[s] = g
+    trains = sorted(data[scen[0]])
+    fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(trains) + 2), 3.8))
+    w = 0.8 / len(scen)
+    for i, s in enumerate(scen):
+        pos = np.arange(len(trains)) + (i - (len(scen) - 1) / 2) * w
+        bp = ax.boxplot([data[s].get(t, [np.nan]) for t in trains], positions=pos, widths=w * 0.9,
+                        patch_artist=True, showfliers=True, manage_ticks=False)
+        for b in bp["boxes"]:
+            b.set_facecolor(SCEN_COLOR.get(s))
+            b.set_alpha(0.6)
+        ax.plot([], [], "s", color=SCEN_COLOR.get(s), alpha=0.6, label=s)
+    ax.set_xticks(np.arange(len(trains)), [f"{t}" for t in trains], rotation=45, ha="right")
+    ax.set_xlabel("training subject (its trial 1 of reach_forward)")
+    ax.set_ylabel("elbow RMSE on each other subject (deg)")
+    ax.set_title(f"Cross-subject test, CNN-LSTM ({ref} angles) — cf. study Fig. 10")
+    ax.legend(frameon=False)
+    ax.grid(axis="y", alpha=0.3)
+    _atomic_fig(fig, path)
+    plt.close(fig)
+    return True
+
+
+def _load_npz(out: Path, scenario: str, model: str, ref: str):
+    p = out / "cache" / f"{scenario}__{model}__{ref}.npz"
+    if not p.is_file():
+        return None
+    with np.load(p) as z:
+        return {k: z[k] for k in z.files}
+
+
+def _fig_curves(out: Path, by, ref: str, path: Path) -> bool:
+    import matplotlib.pyplot as plt
+
+    scen = [s for s in ("human-avg", "drl", "hybrid-all") if (s, BEST_MODEL, ref) in by]
+    if not scen:
+        return False
+    base = by[(scen[0], BEST_MODEL, ref)].metrics
+    per = _per_key(base, "elbow_rmse_deg")
+    if not per:
+        return False
+    median_subject = sorted(per, key=per.get)[len(per) // 2]
+    curves = {s: _load_npz(out, s, BEST_MODEL, ref) for s in scen}
+    ridge = _load_npz(out, scen[0], "ridge", ref)
+    z0 = curves[scen[0]]
+    if z0 is None:
+        return False
+    eps = sorted({k.split("|")[1] for k in z0 if k.startswith(median_subject + "|")})
+    chosen = []
+    for task_code in ("F", "A"):
+        hit = [e for e in eps if f"_{task_code}R" in e]
+        if hit:
+            chosen.append(hit[0])
+    chosen = chosen or eps[:2]
+    if not chosen:
+        return False
+    fig, axes = plt.subplots(2, len(chosen), figsize=(5.2 * len(chosen), 5.6), squeeze=False, sharex="col")
+    joints = ["elbow flexion", "forearm pronation"]
+    for c, ep in enumerate(chosen):
+        key = f"{median_subject}|{ep}"
+        true = z0[f"{key}|true"]
+        t = np.arange(len(true)) / 100.0
+        for j in range(2):
+            ax = axes[j, c]
+            ax.plot(t, true[:, j], "k-", lw=2.2, label="measured")
+            for s in scen:
+                z = curves[s]
+                if z is not None and f"{key}|pred" in z:
+                    ax.plot(t, z[f"{key}|pred"][:, j], "-", color=SCEN_COLOR.get(s), lw=1.4,
+                            label=f"CNN-LSTM {s}")
+            if ridge is not None and f"{key}|pred" in ridge:
+                ax.plot(t, ridge[f"{key}|pred"][:, j], "--", color="0.5", lw=1.0, label=f"ridge {scen[0]}")
+            ax.set_ylabel(f"{joints[j]} (deg{', change since onset' if ref == 'onset' else ''})", fontsize=8)
+            ax.grid(alpha=0.3)
+            if j == 0:
+                ax.set_title(f"{ep}", fontsize=10)
+        axes[1, c].set_xlabel("time since movement onset (s)")
+    axes[0, 0].legend(frameon=False, fontsize=7)
+    fig.suptitle(f"Predicted vs measured, test subject {median_subject} (median RMSE) — cf. study Fig. 7",
+                 fontsize=11)
+    fig.tight_layout()
+    _atomic_fig(fig, path)
+    plt.close(fig)
+    return True
+
+
+def _fig_polar(out: Path, by, ref: str, path: Path) -> bool:
+    import matplotlib.pyplot as plt
+
+    scen = [s for s in SCENARIO_ORDER if (s, BEST_MODEL, ref) in by]
+    got = {s: _load_npz(out, s, BEST_MODEL, ref) for s in scen}
+    got = {s: z for s, z in got.items() if z is not None and "reach_ends" in z}
+    if not got:
+        return False
+    fig = plt.figure(figsize=(6.4, 5.6))
+    ax = fig.add_subplot(projection="polar")
+    for s, z in got.items():
+        a = np.radians(z["reach_ends"][:, 0])
+        e = z["reach_ends"][:, 1]
+        ax.scatter(a, e, s=14, alpha=0.55, color=SCEN_COLOR.get(s),
+                   label=f"{s} (mean {e.mean():.1f} cm)")
+    ax.set_theta_zero_location("N")  # forward = up
+    ax.set_theta_direction(1)  # counter-clockwise = to the left (y+)
+    ax.set_title(f"Reaching error at the end of each reach (cm), CNN-LSTM, {ref} angles\n"
+                 "angle = fingertip direction seen from the shoulder (up = forward, left = +y) — cf. study Fig. 9",
+                 fontsize=9)
+    ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False, fontsize=8)
+    _atomic_fig(fig, path)
+    plt.close(fig)
+    return True
+
+
+def _table(by, ref: str) -> list[str]:
+    lines = ["| scenario | model | elbow RMSE (deg) ± subjects (seeds) | flexion RMSE | pronation RMSE | "
+             "flexion r | pronation r | reaching error (cm) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    for s in SCENARIO_ORDER:
+        rows = [(m, rec) for (sc, m, r), rec in by.items() if sc == s and r == ref]
+        rows.sort(key=lambda x: x[1].metrics.get("elbow_rmse_deg", np.inf))
+        for m, rec in rows:
+            mm = rec.metrics
+            lines.append(f"| {s} | {MODEL_LABEL.get(m, m)} | {_pm(mm, 'elbow_rmse_deg')} | "
+                         f"{_fmt(mm, 'elbow_flexion_rmse_deg')} | {_fmt(mm, 'forearm_pronation_rmse_deg')} | "
+                         f"{_fmt(mm, 'elbow_flexion_r')} | {_fmt(mm, 'forearm_pronation_r')} | "
+                         f"{_fmt(mm, 'reaching_error_cm')} |")
+    return lines
+
+
+def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, str], failed: dict[str, str],
+           data: BenchData, cfg: Any) -> Path:
+    """Write ``<out>/README.md`` and ``<out>/figures/*.png``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    out = Path(out)
+    by = _by(results)
+    refs = [r for r in cfg.references if any(k[2] == r for k in by)]
+    lines = ["# Elbow-from-shoulder benchmark: leaderboard", "",
+             f"Generated by `python -m motionsets.bench.leaderboard{' --quick' if cfg.quick else ''}` "
+             f"from {len(results)} result record(s) in `results/` (one JSON per scenario x model x reference, "
+             "schema `BenchmarkResult`). Do not edit by hand.", ""]
+    n_sub = len(data.subjects)
+    lines += ["## What was run (the study's protocol, adapted)", "",
+              f"- Real data: {data.real_ref}, {len(data.real)} right-arm trials of tasks reach_forward and "
+              f"reach_across from {n_sub} subject(s) ({', '.join(data.subjects)}), 100 Hz, onset to offset; "
+              "angles converted to the simulator's convention (motionsets-arm-v1).",
+              f"- Seeds: {cfg.seeds}; window {cfg.window} samples (0.5 s at 100 Hz) of the 3 shoulder angles -> the "
+              "2 elbow angles at the window's last sample; every sample of every test trial is scored.",
+              "- RMSE is the mean of the per-joint RMSEs (elbow flexion, forearm pronation), averaged per test "
+              "subject over seeds, then over subjects; ± is the std over subjects, (…) the std over seeds. "
+              "r is Pearson's per joint. The reaching error is the distance between the fingertips computed "
+              "by forward kinematics from the measured shoulder + predicted elbow and measured shoulder + "
+              "measured elbow, at the end of each reach, with the subject's upper-arm and forearm lengths "
+              "(ADLinfo.xlsx) and a hand of 0.108 x height.",
+              "- Two angle references: **absolute** angles, and angles **referenced to movement onset** (inputs and "
+              "outputs minus their value at the trial's first sample: a prosthesis knows its own elbow angle "
+              "when a reach starts; the reaching error adds the measured onset elbow angle back).",
+              ""]
+    if data.sign_corrected:
+        lines += [f"- Sign anomalies: {', '.join(f'{s} ({c})' for s, c in data.sign_corrected.items())} read with "
+                  "the opposite sign to every other subject; the importer negates them (its default, "
+                  "`anomalies='correct'`) and the benchmark uses the corrected angles, keeping the subject in "
+                  "training and test.", ""]
+    lines += ["| scenario | what | ", "| --- | --- |"]
+    lines += [f"| {s} | {d} |" for s, d in SCENARIOS.items()]
+    lines += ["", "Human-Sparse mirrors the study's sparse model (targets 1,3,5,7 of 8): one subject, one trial of "
+              "one of the two tasks (reach_forward; its trial 2 is the validation part), tested on each other "
+              "subject; Hybrid adds that subject's synthetic twin for the task left out (reach_across). "
+              "Human-Avg is leave one subject out: trials 1-4 of the other subjects train, their trial 5 "
+              "validates (early stopping), every trial of the left-out subject tests.", ""]
+    for n in data.notes:
+        lines.append(f"- note: {n}")
+    if skipped:
+        lines += ["", "## Skipped", ""] + [f"- **{k}**: {v}" for k, v in skipped.items()]
+    if failed:
+        lines += ["", "## Failed", ""] + [f"- **{k}**: {v}" for k, v in failed.items()]
+    for ref in refs:
+        lines += ["", f"## Results, {ref} angles", ""] + _table(by, ref)
+    # headline comparisons
+    lines += ["", "## Headline comparisons (CNN-LSTM)", ""]
+    for ref in refs:
+        ha, drl = by.get(("human-avg", BEST_MODEL, ref)), by.get(("drl", BEST_MODEL, ref))
+        if ha and drl:
+            ratio = drl.metrics["elbow_rmse_deg"] / ha.metrics["elbow_rmse_deg"]
+            lines.append(f"- {ref}: DRL-Model / Human-Avg-Model RMSE = {drl.metrics['elbow_rmse_deg']:.2f} / "
+                         f"{ha.metrics['elbow_rmse_deg']:.2f} = **{ratio:.2f}** (study: 5.14 / 4.03 = 1.28)")
+        sp, hy = by.get(("human-sparse", BEST_MODEL, ref)), by.get(("hybrid", BEST_MODEL, ref))
+        if sp and hy:
+            a, b = _per_key(sp.metrics, "elbow_rmse_deg"), _per_key(hy.metrics, "elbow_rmse_deg")
+            common = sorted(set(a) & set(b))
+            lines += ["", f"Hybrid vs Human-Sparse per training subject ({ref}; RMSE averaged over the other "
+                      "subjects):", "", "| subject | Human-Sparse | Hybrid | improvement |", "| --- | --- | --- | --- |"]
+            for s in common:
+                lines.append(f"| {s} | {a[s]:.2f} | {b[s]:.2f} | {100 * (a[s] - b[s]) / a[s]:+.1f}% |")
+            imp = [100 * (a[s] - b[s]) / a[s] for s in common]
+            if imp:
+                lines.append(f"| mean | {np.mean([a[s] for s in common]):.2f} | {np.mean([b[s] for s in common]):.2f} "
+                             f"| {np.mean(imp):+.1f}% ({sum(i > 0 for i in imp)}/{len(imp)} better) |")
+    # figures
+    figs = []
+    fig_dir = out / "figures"
+    for ref in refs:
+        for name, fn, args in (
+            (f"fig8_per_subject_rmse_{ref}.png", _fig_per_subject, (by, ref)),
+            (f"fig10_cross_subject_box_{ref}.png", _fig_cross_subject, (by, ref)),
+            (f"fig7_curves_{ref}.png", _fig_curves, (out, by, ref)),
+            (f"fig9_polar_reaching_error_{ref}.png", _fig_polar, (out, by, ref)),
+        ):
+            try:
+                if fn(*args, fig_dir / name):
+                    figs.append(name)
+            except Exception as err:  # noqa: BLE001 - a figure must not lose the tables
+                lines.append(f"- figure {name} failed: {type(err).__name__}: {err}")
+    if figs:
+        lines += ["", "## Figures", ""] + [f"![{f}](figures/{f})" for f in figs]
+    text = "\n".join(lines) + "\n"
+    path = out / "README.md"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(path.name + ".tmp")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+    return path
