@@ -28,7 +28,9 @@ class TrainConfig(BaseModel):
     train_freq: int = Field(1, ge=1, description="vec-env steps between updates (each vec step = n_envs frames)")
     gradient_steps: int = Field(1, ge=1)
     net_arch: list[int] = Field(default_factory=lambda: [256, 256])
-    torch_threads: int = Field(2, ge=1)
+    torch_threads: int = Field(
+        1, ge=1, description="1 is fastest on 2 shared cores: OpenMP threads spin when the cores are busy"
+    )
     layout: str = "circle8"
     desk_height_m: float = 0.9
     arm: ArmGeometry = Field(default_factory=ArmGeometry)
