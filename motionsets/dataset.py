@@ -373,11 +373,12 @@ def make_windows(
 
 
 @functools.cache
-def _window_dataset_class():
+def _torch_classes():
     import torch  # torch only for PyTorch users: `import motionsets` stays light
 
     class WindowDataset(torch.utils.data.Dataset):
-        """Windows as float32 tensors; an int index gives one pair, a list/tensor of indices a whole batch."""
+        """Windows as float32 tensors. An int index gives one ``(x, y)`` pair; a 1-D tensor, list or array of
+        indices gives a whole batch in one ``index_select`` (what :func:`window_dataloader` feeds it)."""
 
         def __init__(self, inputs, targets):
             self.inputs = torch.from_numpy(np.ascontiguousarray(inputs, dtype=np.float32))
@@ -387,21 +388,61 @@ def _window_dataset_class():
             return self.inputs.shape[0]
 
         def __getitem__(self, index):
-            if isinstance(index, (list, tuple, np.ndarray)):
-                index = torch.as_tensor(index, dtype=torch.long)
-            return self.inputs[index], self.targets[index]
+            if isinstance(index, (int, np.integer, slice)):
+                return self.inputs[index], self.targets[index]
+            index = torch.as_tensor(index, dtype=torch.long)
+            return self.inputs.index_select(0, index), self.targets.index_select(0, index)
 
-        def __reduce__(self):  # picklable for DataLoader workers despite being defined here
+        def __reduce__(self):  # picklable for DataLoader workers although the class is made here
             return make_window_dataset, (self.inputs.numpy(), self.targets.numpy())
 
-    return WindowDataset
+    class BatchIndexSampler:
+        """Yields each batch as one index tensor: a slice of ``torch.randperm`` (shuffle) or of ``arange``.
+
+        Faster than ``BatchSampler(RandomSampler(...))``, which builds a Python list of ints per batch.
+        """
+
+        def __init__(self, n: int, batch_size: int, shuffle: bool, drop_last: bool, generator):
+            if batch_size < 1:
+                raise ValueError(f"batch_size must be >= 1, not {batch_size}")
+            self.n, self.batch_size, self.shuffle, self.drop_last = n, batch_size, shuffle, drop_last
+            self.generator = generator
+
+        def __iter__(self):
+            order = torch.randperm(self.n, generator=self.generator) if self.shuffle else torch.arange(self.n)
+            batches = order.split(self.batch_size)
+            if self.drop_last and batches and len(batches[-1]) < self.batch_size:
+                batches = batches[:-1]
+            # A generator: the permutation is drawn at the first batch, not when iter() is called (DataLoader's
+            # worker iterator calls iter() twice before its first batch, which would skip a permutation).
+            yield from batches
+
+        def __len__(self) -> int:
+            full, rest = divmod(self.n, self.batch_size)
+            return full + (1 if rest and not self.drop_last else 0)
+
+    class WindowLoader(torch.utils.data.DataLoader):
+        """A DataLoader whose single-process iteration hands the dataset each batch's index tensor directly.
+
+        With ``num_workers=0`` and no pinned memory, DataLoader's generic iterator only adds per-batch
+        bookkeeping (profiler scope, fetcher, ``default_convert`` of tensors that are already tensors): about
+        20 us a batch, a quarter of the time of indexing a batch of 256 windows. The batches are the same.
+        """
+
+        def __iter__(self):
+            if self.num_workers > 0 or self.pin_memory:
+                return super().__iter__()
+            dataset = self.dataset
+            return (dataset[index] for index in self.sampler)
+
+    return WindowDataset, BatchIndexSampler, WindowLoader
 
 
 def make_window_dataset(X: np.ndarray, Y: np.ndarray):
     """A PyTorch dataset over windows ``X`` ``(N, window, n_in)`` and targets ``Y`` ``(N, n_out)``."""
     if len(X) != len(Y):
         raise ValueError(f"X has {len(X)} windows but Y has {len(Y)} targets")
-    return _window_dataset_class()(X, Y)
+    return _torch_classes()[0](X, Y)
 
 
 def window_dataloader(
@@ -413,20 +454,16 @@ def window_dataloader(
     seed: int = 0,
     num_workers: int = 0,
 ):
-    """A DataLoader that hands ``dataset`` whole index lists (one indexing per batch, no collation)."""
-    import torch
-    from torch.utils.data import BatchSampler, DataLoader, RandomSampler, SequentialSampler
+    """A DataLoader handing ``dataset`` one index tensor per batch (one indexing per batch, no collation).
 
-    if shuffle:
-        sampler = RandomSampler(dataset, generator=torch.Generator().manual_seed(seed))
-    else:
-        sampler = SequentialSampler(dataset)
-    return DataLoader(
-        dataset,
-        batch_size=None,
-        sampler=BatchSampler(sampler, batch_size, drop_last),
-        num_workers=num_workers,
+    ``shuffle`` draws a new permutation each epoch from a generator seeded with ``seed``: the sequence of
+    epochs is reproducible."""
+    import torch
+
+    sampler = _torch_classes()[1](
+        len(dataset), batch_size, shuffle, drop_last, torch.Generator().manual_seed(seed)
     )
+    return _torch_classes()[2](dataset, batch_size=None, sampler=sampler, num_workers=num_workers)
 
 
 def open_dataset(folder: str | os.PathLike, *, verify: bool = True) -> Dataset:

@@ -159,3 +159,14 @@ def test_episode_lookup_and_lazy_channels(make_dataset):
     assert ep["target_id"].dtype == np.int64
     with pytest.raises(KeyError, match="no episode 'nope'"):
         ds.episode("nope")
+
+
+def test_dataloader_with_a_worker_gives_the_same_batches(make_dataset):
+    import torch
+
+    torch.set_num_threads(1)
+    ds = motionsets.load(make_dataset())
+    inline = [y for _, y in ds.dataloader(window=8, stride=2, batch_size=16, seed=1)]
+    worker = [y for _, y in ds.dataloader(window=8, stride=2, batch_size=16, seed=1, num_workers=1)]
+    assert len(inline) == len(worker) and all(torch.equal(a, b) for a, b in zip(inline, worker, strict=True))
+    assert isinstance(ds.dataloader(window=8), torch.utils.data.DataLoader)
