@@ -54,6 +54,7 @@ __all__ = [
     "UE_ADL_CONVENTION",
     "anatomical_angles",
     "compose",
+    "convert",
     "decompose",
     "elbow_angles",
     "fingertip_position",
@@ -287,3 +288,26 @@ def ue_adl_to_sim(channels: Mapping[str, np.ndarray]) -> dict[str, np.ndarray]:
     out["elbow_flexion_deg"] = np.asarray(channels["elbow_flexion_deg"], dtype=float)
     out["forearm_pronation_deg"] = -np.asarray(channels["forearm_pronation_deg"], dtype=float)
     return out
+
+
+_CONVERTERS = {
+    (SIM_CONVENTION, UE_ADL_CONVENTION): sim_to_ue_adl,
+    (UE_ADL_CONVENTION, SIM_CONVENTION): ue_adl_to_sim,
+}
+
+
+def convert(
+    channels: Mapping[str, np.ndarray], from_convention: str, to_convention: str
+) -> dict[str, np.ndarray]:
+    """Angle channels expressed in ``to_convention`` (identity when the two are the same); ValueError naming
+    the known conventions otherwise."""
+    if from_convention == to_convention:
+        return dict(channels)
+    try:
+        fn = _CONVERTERS[(from_convention, to_convention)]
+    except KeyError:
+        known = sorted({c for pair in _CONVERTERS for c in pair})
+        raise ValueError(
+            f"no converter from {from_convention!r} to {to_convention!r}; known conventions: {known}"
+        ) from None
+    return fn(channels)

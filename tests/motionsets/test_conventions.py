@@ -136,3 +136,15 @@ def test_missing_channel_is_named():
                 "forearm_pronation_deg": np.zeros(2),
             }
         )
+
+
+def test_convert_dispatches_and_refuses_unknown_conventions():
+    sim = _random_postures(5, seed=2)
+    ue = cv.convert(sim, cv.SIM_CONVENTION, cv.UE_ADL_CONVENTION)
+    np.testing.assert_allclose(ue["forearm_pronation_deg"], -sim["forearm_pronation_deg"])
+    assert (
+        cv.convert(sim, cv.SIM_CONVENTION, cv.SIM_CONVENTION)["shoulder_flexion_deg"]
+        is sim["shoulder_flexion_deg"]
+    )
+    with pytest.raises(ValueError, match="known conventions"):
+        cv.convert(sim, cv.SIM_CONVENTION, "vicon-pig")
