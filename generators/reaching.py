@@ -26,12 +26,14 @@ from generators.policy_io import PolicyError, load_policy
 from generators.rollout import EpisodeRecord, rollout, tracking_summary
 from generators.trajectory import UnreachableLayoutError, check_reachable, reachable_desk_heights
 from generators.train import BUNDLED_POLICY
+from generators.train import run as train_policy
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.episode import Episode
 from motionsets.provenance import make_provenance
 from motionsets.store import DatasetExistsError, write_dataset
 from schemas import EpisodeMeta
 from schemas.layout import ArmGeometry, TargetLayout, Timing
+from schemas.policy import TrainConfig
 
 log = logging.getLogger("generators.reaching")
 
@@ -137,10 +139,7 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
     layout = validate(config)
     dataset_id = config.dataset_id or default_dataset_id(layout, config)
     if config.train_steps is not None:
-        from generators.train import run as train  # training pulls in the SB3 training stack only when asked
-        from schemas.policy import TrainConfig
-
-        policy_path = train(TrainConfig(total_steps=config.train_steps, seed=config.seed),
+        policy_path = train_policy(TrainConfig(total_steps=config.train_steps, seed=config.seed),
                             (out or Path("runs")) / f"policy-{config.train_steps}", progress_bar=True)
     else:
         policy_path = Path(config.policy) if config.policy else BUNDLED_POLICY
@@ -169,7 +168,7 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
             "layout": layout.model_dump(mode="json"),
             "arm": config.arm.model_dump(mode="json"),
             "timing": config.timing.model_dump(mode="json"),
-            "tracking": {k: v for k, v in summary.items() if k != "per_target_mean_error_cm"},
+            "tracking": {k: round(v, 4) for k, v in summary.items() if k != "per_target_mean_error_cm"},
         },
         description=(
             f"Synthetic right-arm reaching, layout {layout.name} at a {config.desk_height_m:.2f} m desk, "
