@@ -24,8 +24,9 @@ from typing import Any
 
 import yaml
 
-from motionsets.cards.figures import FigureRef, figure_caption, figure_groups, figure_path, n_shown
+from motionsets.cards.figures import FigureRef, figure_path, figure_plans
 from motionsets.cards.stats import DatasetStats, compute_stats
+from motionsets.channels import ANGLE_CONVENTION
 from motionsets.paths import CARD_FILENAME, FIGURES_DIRNAME, MANIFEST_FILENAME
 from schemas import ArtifactValidationError, CardFrontMatter, ConfigEntry, SchemaVersionError, load_artifact
 from schemas import size_category as _size_category
@@ -83,19 +84,30 @@ def _f2(x: float) -> str:
     return "0.00" if s == "-0.00" else s
 
 
-def _flatten(d: Any, prefix: str = "") -> list[tuple[str, str]]:
-    """Nested mapping -> sorted (dotted key, shown value) rows."""
+def _is_plain(v: Any) -> bool:
+    return not isinstance(v, (dict, list, tuple)) or (
+        isinstance(v, (list, tuple)) and all(not isinstance(x, (dict, list, tuple)) for x in v)
+    )
+
+
+def _shown(v: Any) -> str:
+    if isinstance(v, (list, tuple)):
+        return ", ".join(_scalar(x) for x in v) if v else "none"
+    return _scalar(v)
+
+
+def _rows(d: dict, where: str) -> list[tuple[str, str]]:
+    """A mapping as (key, shown value) rows, sorted: scalars and lists of scalars as they are, a mapping of
+    those one level down (``arm.upper_arm_m``), anything deeper summarised with a pointer to the manifest."""
     rows: list[tuple[str, str]] = []
-    if isinstance(d, dict):
-        for k in sorted(d, key=str):
-            rows.extend(_flatten(d[k], f"{prefix}.{k}" if prefix else str(k)))
-    elif isinstance(d, (list, tuple)) and all(not isinstance(v, (dict, list)) for v in d):
-        rows.append((prefix, ", ".join(_scalar(v) for v in d)))
-    elif isinstance(d, (list, tuple)):
-        for i, v in enumerate(d):
-            rows.extend(_flatten(v, f"{prefix}[{i}]"))
-    else:
-        rows.append((prefix, _scalar(d)))
+    for k in sorted(d, key=str):
+        v = d[k]
+        if _is_plain(v):
+            rows.append((str(k), _shown(v)))
+        elif isinstance(v, dict) and all(_is_plain(x) for x in v.values()):
+            rows.extend((f"{k}.{k2}", _shown(v[k2])) for k2 in sorted(v, key=str))
+        else:
+            rows.append((str(k), f"{len(v)} entries, in manifest.json `{where}.{k}`"))
     return rows
 
 
@@ -155,13 +167,11 @@ def _front_matter_text(fm: CardFrontMatter) -> str:
     return yaml.safe_dump(data, sort_keys=False, allow_unicode=True, width=1000)
 
 
-def figure_refs(stats: DatasetStats, figures_dirname: str = FIGURES_DIRNAME) -> list[FigureRef]:
+def figure_refs(episodes, stats: DatasetStats, figures_dirname: str = FIGURES_DIRNAME) -> list[FigureRef]:
     """The figures a card links (the same ones :func:`render` draws), without drawing them."""
     return [
-        FigureRef(
-            key=g.key, path=figure_path(g.key, figures_dirname), caption=figure_caption(g, n_shown(g), stats)
-        )
-        for g in figure_groups(stats)
+        FigureRef(key=p.group.key, path=figure_path(p.group.key, figures_dirname), caption=p.caption)
+        for p in figure_plans(episodes, stats)
     ]
 
 
@@ -218,12 +228,14 @@ def render_text(
         origin=origin,
         tasks=tasks,
         synthetic=synthetic,
-        variation=_flatten(manifest.variation),
+        variation=_rows(manifest.variation, "variation"),
+        sim_convention=manifest.angle_convention == ANGLE_CONVENTION,
+        sim_convention_name=ANGLE_CONVENTION,
         splits=[(k, len(v)) for k, v in (manifest.splits or {}).items()],
         created=manifest.created_utc.strftime("%Y-%m-%d %H:%M:%S"),
         seeds=_seeds_text(p.seeds),
-        policy=_flatten(p.policy) if p.policy else [],
-        config=_flatten(p.config) if p.config else [],
+        policy=_rows(p.policy, "provenance.policy") if p.policy else [],
+        config=_rows(p.config, "provenance.config") if p.config else [],
         versions=", ".join(f"{k} {v}" for k, v in sorted(p.package_versions.items())),
         channels=[
             {
@@ -239,7 +251,7 @@ def render_text(
         group_header=group_header,
         group_by_text=group_by_text,
         groups_and_all=[*stats.groups, stats.overall],
-        figures=figure_refs(stats, figures_dirname),
+        figures=figure_refs(episodes, stats, figures_dirname),
         compression_level=COMPRESSION_LEVEL,
         chunk_frames=CHUNK_FRAMES,
         data_sha256=data_entry.sha256 if data_entry else "unknown",

@@ -66,18 +66,46 @@ def figure_path(key: str, figures_dirname: str) -> str:
     return f"{figures_dirname}/joint_angles_{key}.png"
 
 
-def figure_caption(group, n_shown: int, stats: DatasetStats) -> str:
-    what = "movement" if stats.group_by == "target" else "episode"
-    if group.n_movements == 1:
-        return f"Joint angles, {group.label}: its 1 {what}"
-    shown = (
-        f"all {group.n_movements}" if n_shown == group.n_movements else f"{n_shown} of {group.n_movements}"
-    )
-    return f"Joint angles, {group.label}: {shown} {what}s (thin), their mean (thick)"
+def _lengths(segs) -> set[int]:
+    return {len(np.asarray(ep.channels[TIME])[sl]) for ep, sl in segs}
 
 
-def n_shown(group) -> int:
-    return min(group.n_movements, MAX_CURVES)
+@dataclass(frozen=True)
+class FigurePlan:
+    """What one figure draws: its group, the movements shown, and whether time is normalised."""
+
+    group: object
+    segments: list
+    normalised: bool  # movements of different lengths are drawn against % of the movement
+    movements: bool  # segments are movements within episodes (target channel), not whole episodes
+
+    @property
+    def caption(self) -> str:
+        g = self.group
+        what = "movement" if self.movements else "episode"
+        if g.n_movements == 1:
+            return f"Joint angles, {g.label}: its 1 {what}"
+        n = len(self.segments)
+        shown = f"all {g.n_movements}" if n == g.n_movements else f"{n} of {g.n_movements}"
+        x = ", time-normalised (lengths differ)" if self.normalised else ""
+        return f"Joint angles, {g.label}: {shown} {what}s (thin), their mean (thick){x}"
+
+
+def figure_plans(episodes, stats: DatasetStats) -> list[FigurePlan]:
+    """One plan per figure; the card's captions come from these, so they match the drawn figures."""
+    plans = []
+    for group in figure_groups(stats):
+        segs = _segments(episodes, stats, group.key)
+        normalised = len(_lengths(segs)) > 1
+        if len(segs) > MAX_CURVES:
+            pick = np.linspace(0, len(segs) - 1, MAX_CURVES).round().astype(int)
+            segs = [segs[i] for i in pick]
+        plans.append(
+            FigurePlan(
+                group=group, segments=segs, normalised=normalised, movements=stats.group_by == "target"
+            )
+        )
+    return plans
 
 
 def render_figures(
@@ -91,11 +119,8 @@ def render_figures(
     fig_dir = out_dir / figures_dirname
     fig_dir.mkdir(parents=True, exist_ok=True)
     with_paths = all(FINGERTIP_POS in ep.channels and POINT_POS in ep.channels for ep in episodes)
-    for group in figure_groups(stats):
-        segs = _segments(episodes, stats, group.key)
-        if len(segs) > MAX_CURVES:
-            pick = np.linspace(0, len(segs) - 1, MAX_CURVES).round().astype(int)
-            segs = [segs[i] for i in pick]
+    for plan in figure_plans(episodes, stats):
+        group, segs = plan.group, plan.segments
         channels = stats.angle_channels
         n_panels = len(channels) + (1 if with_paths else 0)
         ncols = min(n_panels, 4)
@@ -109,15 +134,20 @@ def render_figures(
             for ep, sl in segs:
                 t = np.asarray(ep.channels[TIME], float)[sl]
                 y = np.asarray(ep.channels[ch], float)[sl]
-                t = t - t[0]
-                ax.plot(t, y, color=colour, alpha=0.35, linewidth=0.8)
-                curves.append((t, y))
-            n = min(len(y) for _, y in curves)
-            mean = np.mean([y[:n] for _, y in curves], axis=0)
-            ax.plot(curves[0][0][:n], mean, color=colour, linewidth=2.2)
+                x = np.linspace(0.0, 100.0, len(y)) if plan.normalised else t - t[0]
+                ax.plot(x, y, color=colour, alpha=0.35, linewidth=0.8)
+                curves.append((x, y))
+            if plan.normalised:
+                grid = np.linspace(0.0, 100.0, 101)
+                mean = np.mean([np.interp(grid, x, y) for x, y in curves], axis=0)
+            else:
+                grid = curves[0][0]
+                mean = np.mean([y for _, y in curves], axis=0)
+            ax.plot(grid, mean, color=colour, linewidth=2.2)
             ax.set_title(ch.removesuffix("_deg").replace("_", " "), fontsize=10)
+            unit = "movement" if plan.movements else "episode"
             ax.set_xlabel(
-                "time from movement start (s)" if stats.group_by == "target" else "time (s)", fontsize=8
+                f"% of the {unit}" if plan.normalised else f"time from {unit} start (s)", fontsize=8
             )
             ax.set_ylabel("angle (deg)", fontsize=8)
             ax.tick_params(labelsize=8)
@@ -159,5 +189,5 @@ def render_figures(
         rel = figure_path(group.key, figures_dirname)
         # No timestamp in the PNG metadata: the same data gives the same bytes.
         fig.savefig(out_dir / rel, format="png", metadata={"Software": None})
-        refs.append(FigureRef(key=group.key, path=rel, caption=figure_caption(group, len(segs), stats)))
+        refs.append(FigureRef(key=group.key, path=rel, caption=plan.caption))
     return refs

@@ -182,7 +182,7 @@ def test_render_is_byte_reproducible(synthetic_ds, tmp_path):
 def test_real_card_groups_by_task_lists_subjects_and_cites_the_source(real_ds):
     text = (real_ds.path / "card.md").read_text()
     assert "grouped by the episodes' `task`" in text
-    assert "| comb | 1 | 1 | 150 | 1.50 |" in text and "| drink | 2 | 2 | 300 | 3.00 |" in text
+    assert "| comb | 1 | 150 | 1.50 |" in text and "| drink | 2 | 300 | 3.00 |" in text
     assert "### Per subject" in text and "| S01 | 2 | 300 | 3.00 |" in text
     assert "tracking error" not in text.lower()  # no positions in real data
     assert "Data source: UE_ADLdatabase" in text and "Some et al. 2020" in text
