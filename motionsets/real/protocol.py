@@ -9,9 +9,13 @@ The protocol (database README, after Roy, Moffet and McFadyen 2008), seated at a
 
 Where the text is vague the numbers come from the database's own angles (12 subjects, right arm, medians of
 the subject means; recomputed by :func:`estimate_from_real`):
-- the elbow at the start is flexed :data:`START_ELBOW_DEG` = 70 deg; the fingertip is on the table in the
-  sagittal plane of the shoulder (the horizontal angle is not used: its zero is not reliable, see
-  :mod:`motionsets.conventions`);
+- the elbow at the start is flexed :data:`START_ELBOW_DEG` = 70 deg, the fingertip on the table;
+- the start lies :data:`START_AZIMUTH_DEG` = -55 deg (lateral) of straight ahead: the azimuth that makes the
+  straight distances start->forward and start->across equal to the measured fingertip paths (the integral of
+  'Finger Velocity', medians 0.53 m forward and 0.84 m across, over a straightness of 1.05), fitted per subject
+  with that subject's arm and the default table height (median of 12 fits, range -70..-45 deg; RMS fit
+  residuals 1-14 cm, median 7 cm). The database's angles agree: the upper arm is horizontally
+  abducted about 25 deg at the start. :func:`fit_start_azimuth` redoes the fit;
 - at the forward target the elbow is at :data:`FORWARD_ELBOW_DEG` = 4 deg, at the across target at
   :data:`ACROSS_ELBOW_DEG` = 7 deg;
 - the across target lies :data:`ACROSS_AZIMUTH_DEG` = 22 deg medial of the forward one (difference of the
@@ -34,16 +38,19 @@ __all__ = [
     "ACROSS_AZIMUTH_DEG",
     "ACROSS_ELBOW_DEG",
     "FORWARD_ELBOW_DEG",
+    "START_AZIMUTH_DEG",
     "START_ELBOW_DEG",
     "ProtocolEstimates",
     "ProtocolTargets",
     "default_table_below_shoulder_m",
     "estimate_from_real",
+    "fit_start_azimuth",
     "protocol_targets",
     "targets_for_subject",
 ]
 
 START_ELBOW_DEG = 70.0
+START_AZIMUTH_DEG = -55.0
 FORWARD_ELBOW_DEG = 4.0
 ACROSS_ELBOW_DEG = 7.0
 ACROSS_AZIMUTH_DEG = 22.0
@@ -64,7 +71,11 @@ class ProtocolTargets(BaseModel):
     start_m: tuple[float, float, float]
     forward_m: tuple[float, float, float]
     across_m: tuple[float, float, float]
-    start_shoulder_flexion_deg: float = Field(description="sagittal shoulder flexion of the start posture")
+    start_angles_deg: dict[str, float] = Field(
+        description="a start posture in the simulator's convention reaching start_m (upper arm and forearm in "
+        "the vertical plane through the start point, forearm neutral)"
+    )
+    start_azimuth_deg: float = Field(description="horizontal angle of the start point, + medial, - lateral")
     start_elbow_flexion_deg: float
     forward_elbow_flexion_deg: float
     across_elbow_flexion_deg: float
@@ -96,6 +107,7 @@ def protocol_targets(
     table_below_shoulder_m: float,
     *,
     start_elbow_deg: float = START_ELBOW_DEG,
+    start_azimuth_deg: float = START_AZIMUTH_DEG,
     forward_elbow_deg: float = FORWARD_ELBOW_DEG,
     across_elbow_deg: float = ACROSS_ELBOW_DEG,
     across_azimuth_deg: float = ACROSS_AZIMUTH_DEG,
@@ -106,8 +118,7 @@ def protocol_targets(
     - forward: on the table, straight ahead, at the arm's reach with the elbow at ``forward_elbow_deg``:
       ``(sqrt(R^2 - h^2), 0, -h)``;
     - across: on the table at the reach with the elbow at ``across_elbow_deg``, ``across_azimuth_deg`` medial;
-    - start: fingertip on the table in the shoulder's sagittal plane with the elbow at ``start_elbow_deg``
-      (the shoulder flexion that puts it there, the forward one of the two solutions).
+    - start: fingertip on the table at ``start_azimuth_deg`` with the elbow at ``start_elbow_deg``.
     Raises ValueError when the table is out of reach.
     """
     h = float(table_below_shoulder_m)
@@ -131,7 +142,22 @@ def protocol_targets(
     delta = np.arctan2(l2 * np.sin(e), l1 + l2 * np.cos(e))
     below = np.arccos(h / r_start)  # angle of the shoulder->fingertip line from straight down
     flex = below - delta
-    start = (float(r_start * np.sin(below)), 0.0, -h)
+    psi = np.radians(start_azimuth_deg)
+    rho = r_start * np.sin(below)
+    start = (float(rho * np.cos(psi)), float(rho * np.sin(psi)), -h)
+    # the arm's plane turned about the vertical by psi: shoulder angles of rot_z(psi) @ flexion(flex)
+    from motionsets.conventions import humerus_orientation, rot, shoulder_angles
+
+    sh = shoulder_angles(rot("z", start_azimuth_deg) @ humerus_orientation(np.degrees(flex), 0.0, 0.0))
+    start_angles = {
+        "shoulder_flexion_deg": float(sh[0]),
+        "shoulder_abduction_deg": float(sh[1]),
+        "shoulder_rotation_deg": float(sh[2]),
+        "elbow_flexion_deg": float(start_elbow_deg),
+        "forearm_pronation_deg": 0.0,
+        "wrist_flexion_deg": 0.0,
+        "wrist_deviation_deg": 0.0,
+    }
     return ProtocolTargets(
         subject=subject,
         upper_arm_m=upper_arm_m,
@@ -141,7 +167,8 @@ def protocol_targets(
         start_m=start,
         forward_m=(float(d_fwd), 0.0, -h),
         across_m=(float(d_acr * np.cos(az)), float(d_acr * np.sin(az)), -h),
-        start_shoulder_flexion_deg=float(np.degrees(flex)),
+        start_angles_deg=start_angles,
+        start_azimuth_deg=start_azimuth_deg,
         start_elbow_flexion_deg=start_elbow_deg,
         forward_elbow_flexion_deg=forward_elbow_deg,
         across_elbow_flexion_deg=across_elbow_deg,
@@ -201,3 +228,41 @@ def estimate_from_real(episodes: Sequence, side: str = "right") -> ProtocolEstim
         across_azimuth_deg=round(float(np.median(diff)), 2),
         across_azimuth_range_deg=(round(float(diff.min()), 2), round(float(diff.max()), 2)),
     )
+
+
+def fit_start_azimuth(
+    episodes: Sequence,
+    subjects: dict,
+    side: str = "right",
+    straightness: float = 1.05,
+    finger_speed_to_m_s: float = 0.1,
+) -> dict[str, tuple[float, float]]:
+    """Per subject: the start azimuth (deg) whose straight distances to the forward and across targets best
+    match the measured fingertip paths (median of the trials' integral of ``finger_speed`` x
+    ``finger_speed_to_m_s``, divided by ``straightness``), and the RMS residual (m) of that fit."""
+    from scipy.optimize import minimize_scalar
+
+    paths: dict[tuple[str, str], list[float]] = {}
+    for ep in episodes:
+        m = ep.meta
+        if m.side != side or m.task not in ("reach_forward", "reach_across") or m.subject not in subjects:
+            continue
+        v = np.asarray(ep.channels["finger_speed"], dtype=float) * finger_speed_to_m_s
+        fs = 1.0 / float(np.median(np.diff(np.asarray(ep.channels["time_s"]))))
+        paths.setdefault((m.subject, m.task), []).append(float(np.trapezoid(v, dx=1.0 / fs)))
+    out = {}
+    for s, info in sorted(subjects.items()):
+        if (s, "reach_forward") not in paths or (s, "reach_across") not in paths:
+            continue
+        d_f = np.median(paths[(s, "reach_forward")]) / straightness
+        d_a = np.median(paths[(s, "reach_across")]) / straightness
+
+        def cost(az, info=info, d_f=d_f, d_a=d_a):
+            t = targets_for_subject(info, side, start_azimuth_deg=float(az))
+            e_f = np.linalg.norm(np.subtract(t.start_m, t.forward_m)) - d_f
+            e_a = np.linalg.norm(np.subtract(t.start_m, t.across_m)) - d_a
+            return e_f**2 + e_a**2
+
+        best = minimize_scalar(cost, bounds=(-150.0, 60.0), method="bounded")
+        out[s] = (round(float(best.x), 2), round(float(np.sqrt(best.fun / 2)), 4))
+    return out

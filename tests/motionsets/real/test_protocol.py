@@ -21,13 +21,14 @@ def test_targets_lie_on_the_table_at_the_reach():
     assert np.linalg.norm(t.forward_m) > np.linalg.norm(t.start_m)
 
 
-def test_start_posture_puts_the_fingertip_on_the_start_point():
-    t = pr.protocol_targets(0.31, 0.25, 0.19, 0.28)
-    angles = {c: np.zeros(1) for c in cv.ANGLE_CHANNELS}
-    angles["shoulder_flexion_deg"] = np.array([t.start_shoulder_flexion_deg])
-    angles["elbow_flexion_deg"] = np.array([t.start_elbow_flexion_deg])
+@pytest.mark.parametrize("azimuth", [0.0, -55.0, 30.0])
+def test_start_posture_puts_the_fingertip_on_the_start_point(azimuth):
+    t = pr.protocol_targets(0.31, 0.25, 0.19, 0.28, start_azimuth_deg=azimuth)
+    angles = {c: np.array([v]) for c, v in t.start_angles_deg.items()}
     tip = cv.fingertip_position(angles, 0.31, 0.25, 0.19)[0]
     np.testing.assert_allclose(tip, t.start_m, atol=1e-12)
+    assert np.degrees(np.arctan2(t.start_m[1], t.start_m[0])) == pytest.approx(azimuth)
+    assert t.start_angles_deg["elbow_flexion_deg"] == 70.0
 
 
 def test_out_of_reach_table_is_refused():
@@ -52,3 +53,11 @@ def test_constants_match_the_real_database():
     assert est.forward_elbow_deg == pytest.approx(pr.FORWARD_ELBOW_DEG, abs=0.5)
     assert est.across_elbow_deg == pytest.approx(pr.ACROSS_ELBOW_DEG, abs=0.5)
     assert est.across_azimuth_deg == pytest.approx(pr.ACROSS_AZIMUTH_DEG, abs=0.5)
+
+
+@pytest.mark.skipif(real_ue_adl_dir() is None, reason="UE_ADLdatabase not present")
+def test_start_azimuth_constant_is_the_median_fit_of_the_real_database():
+    result = ue_adl.import_ue_adl(real_ue_adl_dir())
+    fits = pr.fit_start_azimuth(result.episodes, result.subjects)
+    assert len(fits) == 12
+    assert np.median([az for az, _ in fits.values()]) == pytest.approx(pr.START_AZIMUTH_DEG, abs=1.5)
