@@ -19,7 +19,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import pydantic
+from pydantic_core import PydanticSerializationError
 
 from motionsets.channels import ANGLE_CONVENTION
 from motionsets.episode import Episode
@@ -72,8 +74,10 @@ def write_dataset(
         )
     episodes = list(episodes)
     channels = list(channels)
-    problems += validate_episodes(episodes, channels)
-    problems += validate_splits(splits, [e.meta.episode_id for e in episodes])
+    problems += _type_problems(episodes, channels, provenance)
+    if not problems:
+        problems += validate_episodes(episodes, channels)
+        problems += validate_splits(splits, [e.meta.episode_id for e in episodes])
     manifest = None
     if not problems:
         try:
@@ -90,10 +94,13 @@ def write_dataset(
                 angle_convention,
                 files={DATA_FILENAME: FileEntry(sha256="0" * 64, size=0)},
             )
+            dump_json(
+                manifest
+            )  # everything serialises (provenance.config, episode extras) before disk is touched
         except pydantic.ValidationError as err:
             problems += [f"{'.'.join(map(str, e['loc'])) or 'manifest'}: {e['msg']}" for e in err.errors()]
-        except (TypeError, ValueError) as err:
-            problems.append(f"manifest: {err}")
+        except (TypeError, ValueError, PydanticSerializationError) as err:
+            problems.append(f"manifest: cannot be written as JSON: {err}")
     if problems:
         raise DatasetValidationError(f"{dataset_id}@{version}", problems)
 
@@ -154,8 +161,9 @@ def _manifest(
         ManifestEpisode(**e.meta.model_dump(), n_frames=len(next(iter(e.channels.values()))))
         for e in episodes
     ]
-    # A round trip through JSON makes the variation plain JSON (tuples -> lists) and fails on what is not.
-    plain_variation = json.loads(json.dumps(dict(variation or {}), allow_nan=False))
+    # A round trip through JSON makes the variation plain JSON (tuples -> lists, NumPy scalars -> numbers,
+    # pydantic models such as schemas.ArmGeometry -> their JSON) and fails on what cannot be JSON.
+    plain_variation = json.loads(json.dumps(dict(variation or {}), allow_nan=False, default=_plain))
     return DatasetManifest(
         dataset_id=dataset_id,
         version=version,
@@ -172,6 +180,30 @@ def _manifest(
         files=files,
         provenance=provenance,
     )
+
+
+def _plain(obj: Any) -> Any:
+    """JSON form of the NumPy and pydantic values a generator's variation holds."""
+    if isinstance(obj, pydantic.BaseModel):
+        return obj.model_dump(mode="json")
+    if isinstance(obj, np.generic):
+        return obj.item()
+    if isinstance(obj, np.ndarray):
+        return obj.tolist()
+    raise TypeError(f"{type(obj).__name__} {obj!r} is not JSON serialisable")
+
+
+def _type_problems(episodes: list, channels: list, provenance: object) -> list[str]:
+    problems = []
+    bad_eps = [i for i, e in enumerate(episodes) if not isinstance(e, Episode)]
+    if bad_eps:
+        problems.append(f"episodes: items {bad_eps[:10]} are not motionsets.episode.Episode")
+    bad_ch = [i for i, c in enumerate(channels) if not isinstance(c, ChannelSpec)]
+    if bad_ch:
+        problems.append(f"channels: items {bad_ch[:10]} are not schemas.ChannelSpec")
+    if not isinstance(provenance, Provenance):
+        problems.append(f"provenance: a schemas.Provenance is needed, not {type(provenance).__name__}")
+    return problems
 
 
 def _render_card(folder: Path) -> None:

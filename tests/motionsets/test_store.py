@@ -322,3 +322,30 @@ def test_files_beside_data_are_checksummed(make_dataset, monkeypatch):
     (folder / "figures" / "a.png").write_bytes(b"PNG")
     with pytest.raises(ChecksumError, match="a.png"):
         motionsets.load("tiny")
+
+
+def test_variation_may_hold_numpy_and_pydantic_values(make_dataset):
+    from schemas import SourceInfo
+
+    folder = make_dataset(
+        variation={
+            "desk_height_m": np.float32(0.75),
+            "n": np.int64(8),
+            "xy": np.zeros(2),
+            "source": SourceInfo(name="x"),
+        }
+    )
+    assert read_manifest(folder).variation == {
+        "desk_height_m": 0.75,
+        "n": 8,
+        "xy": [0.0, 0.0],
+        "source": {"name": "x", "url": None, "license": None, "citation": None},
+    }
+
+
+def test_unserialisable_config_is_refused_before_writing(make_dataset, tiny_provenance):
+    with pytest.raises(DatasetValidationError, match="cannot be written as JSON"):
+        make_dataset(provenance=tiny_provenance(config={"f": object()}))
+    with pytest.raises(DatasetValidationError, match="provenance: a schemas.Provenance is needed"):
+        make_dataset(provenance={"command": "x"})
+    assert snapshot(data_root()) == {}
