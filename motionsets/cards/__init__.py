@@ -96,24 +96,29 @@ def _shown(v: Any) -> str:
     return _scalar(v)
 
 
-def _rows(d: dict, where: str) -> list[tuple[str, str]]:
-    """A mapping as (key, shown value) rows, sorted: scalars and lists of scalars as they are, a mapping of
-    those one level down (``arm.upper_arm_m``), anything deeper summarised with a pointer to the manifest."""
+def _rows(d: dict, where: str, depth: int = 3) -> list[tuple[str, str]]:
+    """A mapping as (dotted key, shown value) rows, sorted: scalars and lists of scalars as they are, mappings
+    flattened down to ``depth`` levels, anything else (lists of mappings, deeper levels) summarised with a
+    pointer into the manifest. ``schema_version`` fields of nested models are left out."""
     rows: list[tuple[str, str]] = []
-    for k in sorted(d, key=str):
-        v = d[k]
+
+    def walk(v: Any, key: str, level: int) -> None:
         if _is_plain(v):
-            rows.append((str(k), _shown(v)))
-        elif isinstance(v, dict) and all(_is_plain(x) for x in v.values()):
-            rows.extend((f"{k}.{k2}", _shown(v[k2])) for k2 in sorted(v, key=str))
+            rows.append((key, _shown(v)))
+        elif isinstance(v, dict) and level < depth:
+            for k in sorted(v, key=str):
+                if not (level > 0 and k == "schema_version"):
+                    walk(v[k], f"{key}.{k}" if key else str(k), level + 1)
         else:
-            rows.append((str(k), f"{len(v)} entries, in manifest.json `{where}.{k}`"))
+            rows.append((key, f"{len(v)} entries, in manifest.json `{where}.{key}`"))
+
+    walk(d, "", 0)
     return rows
 
 
 def _scalar(v: Any) -> str:
     if isinstance(v, float):
-        return repr(v)
+        return f"{v:.6g}"
     return str(v).replace("|", "\\|").replace("\n", " ")
 
 

@@ -16,6 +16,8 @@ from motionsets.channels import FINGERTIP_POS, POINT_POS, TARGET_ID, TIME
 
 #: At most this many movements are drawn per group (evenly spaced over the group), to keep figures legible.
 MAX_CURVES = 30
+#: Smallest y range of an angle panel (deg).
+MIN_SPAN_DEG = 5.0
 #: Colour per joint (shoulder blues, elbow/forearm oranges, wrist greens).
 JOINT_COLOURS = {
     "shoulder_flexion_deg": "#1f4e9c",
@@ -150,6 +152,11 @@ def render_figures(
                 f"% of the {unit}" if plan.normalised else f"time from {unit} start (s)", fontsize=8
             )
             ax.set_ylabel("angle (deg)", fontsize=8)
+            ax.ticklabel_format(axis="y", useOffset=False)
+            lo, hi = ax.get_ylim()
+            if hi - lo < MIN_SPAN_DEG:  # a joint resting at its limit: show it flat, not as noise around 1e-3
+                mid = 0.5 * (lo + hi)
+                ax.set_ylim(mid - MIN_SPAN_DEG / 2, mid + MIN_SPAN_DEG / 2)
             ax.tick_params(labelsize=8)
             ax.grid(True, alpha=0.3)
         used = len(channels)
