@@ -36,25 +36,39 @@ def streaming_module(model: CNNLSTM, window: int):
     reference = model._signature[2]
 
     class Streaming(torch.nn.Module):
+        # The step is written out as matrix-vector products (the conv column, then per LSTM layer one product
+        # for the 4 gates) rather than calling nn.Conv1d / nn.LSTM: for batch 1 and one time step the
+        # per-call overhead of those modules dominates (0.8 ms vs 0.1 ms of arithmetic here).
         def __init__(self):
             super().__init__()
-            self.conv = net.conv
-            self.lstm = net.lstm
-            self.head = net.head
+            f32 = torch.float32
             self.kernel = int(net.kernel)
             self.warmup = int(window) - 1
             self.onset = reference == "onset"
-            f32 = torch.float32
+            n_in = int(net.conv.in_channels)
+            self.n_layers = int(net.lstm.num_layers)
+            hidden = int(net.lstm.hidden_size)
+            with torch.no_grad():
+                self.register_buffer("conv_w", net.conv.weight.detach().reshape(net.conv.out_channels, -1).clone())
+                self.register_buffer("conv_b", net.conv.bias.detach().clone())
+                w_ih, w_hh, b = [], [], []
+                for k in range(self.n_layers):
+                    w_ih.append(getattr(net.lstm, f"weight_ih_l{k}").detach().clone())
+                    w_hh.append(getattr(net.lstm, f"weight_hh_l{k}").detach().clone())
+                    b.append((getattr(net.lstm, f"bias_ih_l{k}") + getattr(net.lstm, f"bias_hh_l{k}")).detach())
+                self.w_ih = w_ih
+                self.w_hh = w_hh
+                self.b = b
+                self.register_buffer("head_w", net.head.weight.detach().clone())
+                self.register_buffer("head_b", net.head.bias.detach().clone())
             self.register_buffer("x_mean", torch.tensor(model.xs_.mean, dtype=f32))
             self.register_buffer("x_std", torch.tensor(model.xs_.std, dtype=f32))
             self.register_buffer("y_mean", torch.tensor(model.ys_.mean, dtype=f32))
             self.register_buffer("y_std", torch.tensor(model.ys_.std, dtype=f32))
-            n_in = int(net.conv.in_channels)
-            layers, hidden = int(net.lstm.num_layers), int(net.lstm.hidden_size)
-            self.register_buffer("buf", torch.zeros(self.kernel, n_in))
+            self.register_buffer("buf", torch.zeros(n_in, self.kernel))  # channels x time, newest last
             self.register_buffer("x0", torch.zeros(n_in))
-            self.register_buffer("h", torch.zeros(layers, 1, hidden))
-            self.register_buffer("c", torch.zeros(layers, 1, hidden))
+            self.register_buffer("h", torch.zeros(self.n_layers, hidden))
+            self.register_buffer("c", torch.zeros(self.n_layers, hidden))
             self.register_buffer("started", torch.zeros(1, dtype=torch.bool))
 
         @torch.jit.export
@@ -63,31 +77,37 @@ def streaming_module(model: CNNLSTM, window: int):
             self.h.zero_()
             self.c.zero_()
 
-        def _conv_step(self, buf: torch.Tensor) -> torch.Tensor:  # (kernel, C_in) -> (1, 1, conv_channels)
-            z = torch.relu(self.conv(buf.t().unsqueeze(0)))  # (1, conv, 1)
-            return z.transpose(1, 2)
+        def _step(self) -> torch.Tensor:
+            z = torch.relu(torch.addmv(self.conv_b, self.conv_w, self.buf.reshape(-1)))
+            k = 0
+            for w_ih, w_hh, b in zip(self.w_ih, self.w_hh, self.b):
+                gates = torch.addmv(torch.addmv(b, w_ih, z), w_hh, self.h[k])
+                i, f, g, o = gates.chunk(4)
+                c = torch.sigmoid(f) * self.c[k] + torch.sigmoid(i) * torch.tanh(g)
+                h = torch.sigmoid(o) * torch.tanh(c)
+                self.c[k] = c
+                self.h[k] = h
+                z = h
+                k += 1
+            return z
 
         def forward(self, sample: torch.Tensor) -> torch.Tensor:
             x = sample.reshape(-1).to(torch.float32)
-            if not bool(self.started[0]):
+            first = not bool(self.started[0])
+            if first:
                 self.x0.copy_(x)
+                self.started.fill_(True)
             if self.onset:
                 x = x - self.x0
             xn = (x - self.x_mean) / self.x_std
-            if not bool(self.started[0]):
-                self.started.fill_(True)
-                self.buf.copy_(xn.unsqueeze(0).expand(self.kernel, xn.shape[0]))
-                if self.warmup > 0:  # the rest before onset, as in the windows' padding
-                    z = self._conv_step(self.buf).expand(1, self.warmup, self.conv.out_channels)
-                    _, (h, c) = self.lstm(z.contiguous(), (self.h, self.c))
-                    self.h.copy_(h)
-                    self.c.copy_(c)
+            if first:
+                self.buf.copy_(xn.unsqueeze(1).expand(xn.shape[0], self.kernel))
+                for _ in range(self.warmup):  # the rest before onset, as in the windows' padding
+                    self._step()
             else:
-                self.buf.copy_(torch.cat([self.buf[1:], xn.unsqueeze(0)], 0))
-            out, (h, c) = self.lstm(self._conv_step(self.buf), (self.h, self.c))
-            self.h.copy_(h)
-            self.c.copy_(c)
-            return self.head(out[0, -1]) * self.y_std + self.y_mean
+                self.buf.copy_(torch.cat([self.buf[:, 1:], xn.unsqueeze(1)], 1))
+            h = self._step()
+            return torch.addmv(self.head_b, self.head_w, h) * self.y_std + self.y_mean
 
     m = Streaming()
     m.eval()

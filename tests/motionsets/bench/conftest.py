@@ -40,3 +40,51 @@ def tiny_episodes():
 @pytest.fixture(scope="session")
 def episode_factory():
     return make_episode
+
+
+UE_HEADER = ["Finger Velocity", "Scap_X", "Scap_Y", "Scap_Z", "Shoulder horiz abd-adduction",
+             "Shoulder flexion-extension", "Shoulder internal-external rotation", "elbow flexion-extension",
+             "forearm pronation-supination", "wrist flexion-extension", "wrist radial-ulnar deviation"]
+UE_TABLE = ["Participant", "Age", "Gender", "Height ", "Weight", "Injury", "Diagnosis", "HandednessScore", "LUA",
+            "LLA", "RUA", "RLA", "HandtoStart", "Task1", "Task2", "Task3", "Task4", "Notes"]
+
+
+def write_ue_adl_like(root, subjects=("QQB01", "QQB02", "QQB03"), trials=5, seed=3):
+    """A tiny database in the UE_ADL layout (subjects never seen in the real one): right arm, tasks F and A."""
+    import csv
+
+    import openpyxl
+
+    root.mkdir(parents=True, exist_ok=True)
+    wb = openpyxl.Workbook()
+    ws = wb.active
+    ws.append(UE_TABLE)
+    for s in subjects:
+        ws.append([s, 25, "F", 1.70, 60.0, "No", "No", 30, 300, 240, 305, 245, "R", "Forward", "Across", "Drink",
+                   "Comb", None])
+    wb.save(root / "ADLinfo.xlsx")
+    rng = np.random.default_rng(seed)
+    start = np.array([0, -13, -9, 5, -30, -40, -15, 70, -25, -40, 15], dtype=float)
+    ends = {"F": [0, 0, -9, 3, -5, -10, -5, 3, -22, -35, 15], "A": [0, 2, -8, 2, 15, -12, -5, 5, -25, -35, 15]}
+    for k, s in enumerate(subjects):
+        for task in "FA":
+            for trial in range(1, trials + 1):
+                n = int(rng.integers(40, 60))
+                tau = np.linspace(0, 1, n)
+                sm = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
+                end = np.asarray(ends[task], dtype=float) * (1 + 0.05 * rng.standard_normal())
+                v = start + sm[:, None] * (end - start) + rng.normal(0, 0.3, (n, 11))
+                v[:, 7] += 3 * k  # subject offset of the elbow
+                v[:, 0] = 10 * tau**2 * (1 - tau) ** 2 + 0.01
+                path = root / s / f"{s}{task}R{trial}angles.csv"
+                path.parent.mkdir(parents=True, exist_ok=True)
+                with path.open("w", newline="") as fh:
+                    w = csv.writer(fh)
+                    w.writerow(UE_HEADER)
+                    w.writerows([[repr(float(x)) for x in row] for row in v])
+    return root
+
+
+@pytest.fixture
+def ue_adl_like(tmp_path):
+    return write_ue_adl_like(tmp_path / "ue_adl_like")

@@ -1,0 +1,98 @@
+"""The leaderboard command on a tiny UE_ADL-like database: records, reuse, rendering, bad input."""
+
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from motionsets.bench.leaderboard import LeaderboardConfig, result_path, run
+from motionsets.bench.models import MODELS, BenchModel, register_model
+from motionsets.bench.scenarios import ScenarioError
+from schemas import BenchmarkResult, read_json_artifact
+
+REPO = Path(__file__).resolve().parents[3]
+QUICK = {"quick": True, "models": ["mean_posture", "ridge", "cnn_lstm"], "scenarios": ["human-avg", "human-sparse"]}
+
+
+def _quiet(*a, **k):
+    pass
+
+
+def test_quick_run_writes_valid_records_and_reuses_them(ue_adl_like, tmp_path):
+    out = tmp_path / "lb"
+    cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(out), **QUICK)
+    first = run(cfg, log=_quiet)
+    assert not first["failed"]
+    assert set(first["skipped"]) == set()  # only real scenarios were asked for
+    names = {f"{s}__{m}__{r}" for s in QUICK["scenarios"] for m in QUICK["models"] for r in ("onset", "absolute")}
+    assert set(first["results"]) == names
+    rec = read_json_artifact(BenchmarkResult, result_path(out, "human-avg", "cnn_lstm", "onset"))
+    assert rec.test_subjects == ["QQB01", "QQB02", "QQB03"]
+    assert rec.seeds == [0]
+    for key in ("elbow_rmse_deg", "elbow_flexion_rmse_deg", "forearm_pronation_rmse_deg", "elbow_flexion_r",
+                "reaching_error_cm", "elbow_rmse_deg@QQB02"):
+        assert key in rec.metrics and np.isfinite(rec.metrics[key])
+    sparse = read_json_artifact(BenchmarkResult, result_path(out, "human-sparse", "ridge", "onset"))
+    assert "elbow_rmse_deg@QQB01>QQB02" in sparse.metrics  # trained on QQB01, tested on QQB02
+    text = (out / "README.md").read_text()
+    assert "## Results, onset angles" in text and "CNN-LSTM" in text
+    assert (out / "figures" / "fig8_per_subject_rmse_onset.png").is_file()
+    assert (out / "figures" / "fig10_cross_subject_box_onset.png").is_file()
+    # a second run reuses every record: inputs unchanged
+    lines = []
+    second = run(cfg, log=lines.append)
+    assert sum(line.startswith("reuse ") for line in lines) == len(names)
+    assert second["results"]["human-avg__cnn_lstm__onset"].created_utc == rec.created_utc
+
+
+def test_a_nan_model_fails_alone_and_finished_records_stay(ue_adl_like, tmp_path):
+    @register_model("test_nan_lb")
+    class NaNModel(BenchModel):
+        def fit(self, train, val):
+            self.check_fit_input(train, val)
+            return {}
+
+        def predict(self, X):
+            return np.full((X.shape[0], 2), np.nan)
+
+    try:
+        out = tmp_path / "lb"
+        cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(out), quick=True, references=["onset"],
+                                models=["ridge", "test_nan_lb"], scenarios=["human-avg"])
+        res = run(cfg, log=_quiet)
+    finally:
+        MODELS.pop("test_nan_lb")
+    assert "human-avg__ridge__onset" in res["results"]
+    msg = res["failed"]["human-avg__test_nan_lb__onset"]
+    assert "NaN" in msg and "fold QQB01" in msg
+    assert result_path(out, "human-avg", "ridge", "onset").is_file()
+    assert not result_path(out, "human-avg", "test_nan_lb", "onset").exists()
+    assert "## Failed" in (out / "README.md").read_text()
+
+
+def test_absent_subject_and_synthetic_scenarios_are_explained(ue_adl_like, tmp_path):
+    cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(tmp_path / "lb"), quick=True, subjects=["ADL404"])
+    with pytest.raises(ScenarioError, match="ADL404 absent.*QQB01, QQB02, QQB03"):
+        run(cfg, log=_quiet)
+    cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(tmp_path / "lb2"), quick=True, models=["ridge"],
+                            references=["onset"], scenarios=["drl", "hybrid", "synthetic-circle8"])
+    res = run(cfg, log=_quiet)
+    assert set(res["skipped"]) == {"drl", "hybrid", "synthetic-circle8"}
+    assert "generators.twins" in res["skipped"]["drl"]
+    with pytest.raises(ValueError, match="unknown model"):
+        LeaderboardConfig(models=["nope"])
+
+
+def test_cli_quick_smoke(ue_adl_like, tmp_path):
+    out = tmp_path / "cli"
+    env = {**os.environ, "PYTHONPATH": str(REPO)}
+    p = subprocess.run([sys.executable, "-m", "motionsets.bench.leaderboard", "--quick", "--real-dir",
+                        str(ue_adl_like), "--out", str(out), "--models", "mean_posture", "ridge",
+                        "--scenarios", "human-avg"], capture_output=True, text=True, env=env, timeout=300)
+    assert p.returncode == 0, p.stderr
+    assert json.loads(p.stdout.splitlines()[0])["config"]["quick"] is True
+    assert len(list((out / "results").glob("*.json"))) == 4
