@@ -25,8 +25,9 @@ import numpy as np
 
 from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS
 from motionsets.episode import Episode
-from motionsets.paths import H5_EPISODES_GROUP
-from motionsets.store.errors import ChecksumError
+from motionsets.paths import H5_CHANNEL_TEMPLATE
+from motionsets.store.errors import ChecksumError, MotionsetsError
+from motionsets.store.hdf5 import LAYOUT
 from motionsets.store.reader import check_dataset, read_manifest, resolve, verify_dataset
 from schemas import ChannelSpec, DatasetManifest, ManifestEpisode
 
@@ -50,7 +51,16 @@ class _H5Source:
         if arr is None:
             if self._file is None:
                 self._file = h5py.File(self.path, "r")
-            arr = self._file[H5_EPISODES_GROUP][episode_id][channel][()]
+            try:
+                # h5py's low-level calls: a third of the time of f[...][()] per dataset, which counts when
+                # a dataset has thousands of short episodes.
+                dset = h5py.h5d.open(
+                    self._file.id, H5_CHANNEL_TEMPLATE.format(episode_id=episode_id, channel=channel).encode()
+                )
+            except KeyError:
+                raise KeyError(f"{self.path}: no {channel!r} in episode {episode_id!r}") from None
+            arr = np.empty(dset.shape, dtype=dset.dtype)
+            dset.read(h5py.h5s.ALL, h5py.h5s.ALL, arr)
             arr.setflags(write=False)
             self._arrays[key] = arr
         return arr
@@ -471,6 +481,11 @@ def open_dataset(folder: str | os.PathLike, *, verify: bool = True) -> Dataset:
     the manifest (cached: a repeat open only stats the files) and raises :class:`ChecksumError`."""
     folder = Path(folder)
     manifest = read_manifest(folder)
+    if manifest.storage.layout.rsplit(".", 1)[0] != LAYOUT.rsplit(".", 1)[0]:
+        raise MotionsetsError(
+            f"{folder}: data layout {manifest.storage.layout!r} is not one this motionsets reads ({LAYOUT}); "
+            "upgrade motionsets"
+        )
     if verify:
         check_dataset(folder, manifest)
     return Dataset(folder, manifest)

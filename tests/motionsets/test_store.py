@@ -349,3 +349,13 @@ def test_unserialisable_config_is_refused_before_writing(make_dataset, tiny_prov
     with pytest.raises(DatasetValidationError, match="provenance: a schemas.Provenance is needed"):
         make_dataset(provenance={"command": "x"})
     assert snapshot(data_root()) == {}
+
+
+def test_newer_data_layout_is_refused(make_dataset):
+    folder = make_dataset()
+    path = folder / "manifest.json"
+    data = json.loads(path.read_text())
+    data["storage"]["layout"] = "motionsets-hdf5-2.0"
+    path.write_text(json.dumps(data, indent=2))
+    with pytest.raises(motionsets.MotionsetsError, match="data layout 'motionsets-hdf5-2.0' is not one"):
+        motionsets.load("tiny")
