@@ -3,7 +3,7 @@
 ::
 
     ds = motionsets.load("reaching-circle8-h0.90")          # newest version; verified against its checksums
-    ds.manifest, ds.episodes                                # DatasetManifest, list of ManifestEpisode
+    ds.manifest, ds.episodes        # DatasetManifest; list of Episode (meta + channels read on first access)
     right = ds.filter(side="right", target_id=[1, 2, 3])    # a view: same file, fewer episodes
     X, Y = right.windows(window=50, stride=5)               # shoulder angles -> elbow angles (NumPy, float32)
     loader = right.dataloader(window=50, stride=5, batch_size=256)   # PyTorch, whole batches per fetch
@@ -34,7 +34,6 @@ from schemas import ChannelSpec, DatasetManifest, ManifestEpisode
 Reference = Literal["absolute", "onset"]
 
 _ANY: Any = object()  # "no constraint" in filter(): None is a value one may filter on (no target, no subject)
-_FILTER_FIELDS = ("episode_id", "task", "target_id", "subject", "side", "trial", "rep", "source")
 
 
 class _H5Source:
