@@ -34,6 +34,8 @@ from collections.abc import Sequence
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
+from motionsets.conventions import humerus_orientation, rot, shoulder_angles
+
 __all__ = [
     "ACROSS_AZIMUTH_DEG",
     "ACROSS_ELBOW_DEG",
@@ -146,8 +148,6 @@ def protocol_targets(
     rho = r_start * np.sin(below)
     start = (float(rho * np.cos(psi)), float(rho * np.sin(psi)), -h)
     # the arm's plane turned about the vertical by psi: shoulder angles of rot_z(psi) @ flexion(flex)
-    from motionsets.conventions import humerus_orientation, rot, shoulder_angles
-
     sh = shoulder_angles(rot("z", start_azimuth_deg) @ humerus_orientation(np.degrees(flex), 0.0, 0.0))
     start_angles = {
         "shoulder_flexion_deg": float(sh[0]),
