@@ -4,9 +4,12 @@
 
     /                               attrs: layout, dataset_id, version, angle_convention, channels (JSON list)
     /episodes/<episode_id>/         one group per episode, in manifest order;
-                                    attrs: meta (EpisodeMeta as JSON), n_frames, each non-null scalar field
+                                    attrs: meta (EpisodeMeta as JSON), n_frames
     /episodes/<episode_id>/<channel>  dataset (T, *shape), chunked along T, gzip level 4 + shuffle;
-                                    attrs: unit, description, convention (when set)
+                                    attrs: unit, convention (when set)
+
+Channel descriptions are in the root's ``channels`` attribute (and the manifest) rather than repeated on
+every dataset: each HDF5 attribute costs about a third of what creating a dataset costs.
 
 Byte-reproducible: no timestamps (``track_times=False``), creation order tracked, fixed attribute order.
 gzip (not lzf) so that any HDF5 reader (h5py, MATLAB, HDFView) opens it.
@@ -67,13 +70,9 @@ def write_h5(
                     track_times=False,
                 )
                 d.attrs["unit"] = spec.unit
-                d.attrs["description"] = spec.description
                 if spec.convention is not None:
                     d.attrs["convention"] = spec.convention
             g.attrs["n_frames"] = int(n_frames or 0)
-            for key, value in meta.items():
-                if isinstance(value, (str, int, float)) and not isinstance(value, bool):
-                    g.attrs[key] = value
 
 
 def read_array(f: h5py.File, episode_id: str, channel: str) -> np.ndarray:
