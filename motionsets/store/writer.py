@@ -94,9 +94,8 @@ def write_dataset(
                 angle_convention,
                 files={DATA_FILENAME: FileEntry(sha256="0" * 64, size=0)},
             )
-            dump_json(
-                manifest
-            )  # everything serialises (provenance.config, episode extras) before disk is touched
+            # Everything must serialise (provenance.config, episode extras) before the disk is touched.
+            dump_json(manifest)
         except pydantic.ValidationError as err:
             problems += [f"{'.'.join(map(str, e['loc'])) or 'manifest'}: {e['msg']}" for e in err.errors()]
         except (TypeError, ValueError, PydanticSerializationError) as err:
