@@ -12,11 +12,11 @@ A card is never typed by hand: prose may be reworded, but a number that differs 
 
 from __future__ import annotations
 
-import difflib
 import math
 import os
 import re
 import tempfile
+from collections import Counter, defaultdict
 from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
@@ -39,6 +39,7 @@ __all__ = [
     "render",
     "render_text",
     "review",
+    "same_number",
 ]
 
 #: The source study every motionsets dataset follows.
@@ -64,7 +65,8 @@ REQUIRED_SECTIONS: tuple[str, ...] = (
 #: Hub task categories of every motionsets dataset.
 TASK_CATEGORIES: tuple[str, ...] = ("robotics", "time-series-forecasting")
 
-_NUMBER = re.compile(r"(?<![A-Za-z_])[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
+#: A number token: not part of a word (``circle8``), an id (``h0.90``) or a longer number.
+_NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:\.\d+)?(?:[eE][-+]?\d+)?")
 _HEADING = re.compile(r"^## (.+?)\s*$")
 _IMAGE = re.compile(r"!\[[^\]]*\]\(([^)\s]+)\)")
 
@@ -369,7 +371,9 @@ def review(card_path: str | Path, dataset=None) -> list[str]:
 
     Checked: the front matter against :class:`schemas.CardFrontMatter` and against the manifest (id, version,
     licence, size category); every level-2 section of :data:`REQUIRED_SECTIONS`; every number of every section
-    against the card re-rendered from the data; every linked figure exists beside the card.
+    against the card re-rendered from the data (see :func:`_number_problems`: rewording prose is allowed, and
+    a card rendered by an older template reviews clean as long as its numbers are the data's); every linked
+    figure exists beside the card.
     """
     card_path = Path(card_path)
     src = str(card_path)
@@ -439,43 +443,60 @@ def review(card_path: str | Path, dataset=None) -> list[str]:
     return problems
 
 
+def _ulp(token: str) -> float:
+    """The unit in the last place a number token shows (``"1.60"`` -> 0.01, ``"1.2e+06"`` -> 1e5)."""
+    mantissa, _, exponent = token.lower().partition("e")
+    decimals = len(mantissa.partition(".")[2])
+    return 10.0 ** (int(exponent or 0) - decimals)
+
+
+def same_number(a: str, b: str) -> bool:
+    """Two number tokens agree when they differ by less than half the last place of the less precise one
+    (``"65.4341"`` and ``"65.43411600299"`` agree, ``"75"`` and ``"75.0"`` too; ``"1.60"`` and ``"1.61"`` do not)."""
+    if a == b:
+        return True
+    return abs(float(a) - float(b)) <= 0.5 * max(_ulp(a), _ulp(b)) * (1 + 1e-9)
+
+
+def _shape(line: str) -> str:
+    """A line with its numbers replaced by ``#``: lines of the same shape say the same thing about other values."""
+    return " ".join(_NUMBER.sub("#", line).split())
+
+
 def _number_problems(src: str, section: str, line0: int, lines: list[str], exp_lines: list[str]) -> list[str]:
-    """Every number of ``lines`` (the card) that differs from ``exp_lines`` (re-rendered), aligned line by line."""
+    """Every number of ``lines`` (a section of the card) that the re-rendered section ``exp_lines`` contradicts.
+
+    A card line equal to a rendered line is fine. Otherwise, if rendered lines of the same shape exist (same
+    text, other numbers: a table row, a sentence with counts), the card line is compared with the closest of
+    them and each differing number is a problem. A line of no rendered shape (prose reworded, or a card made by
+    an older template) must only use numbers that the rendered section has. Rendered lines the card lacks are
+    not problems (an older template had fewer rows); a missing section is.
+    """
     problems = []
-    sm = difflib.SequenceMatcher(None, lines, exp_lines, autojunk=False)
-    for op, i1, i2, j1, j2 in sm.get_opcodes():
-        if op == "equal":
+    exact = set(exp_lines)
+    tokens = Counter(t for line in exp_lines for t in _NUMBER.findall(line))
+    by_shape: dict[str, list[list[str]]] = defaultdict(list)
+    for line in exp_lines:
+        nums = _NUMBER.findall(line)
+        if nums:
+            by_shape[_shape(line)].append(nums)
+    for k, line in enumerate(lines):
+        if line in exact:
             continue
-        got, want = lines[i1:i2], exp_lines[j1:j2]
-        if op == "replace" and len(got) == len(want):
-            pairs = list(zip(range(i1, i2), got, want, strict=True))
+        nums = _NUMBER.findall(line)
+        if not nums:
+            continue  # prose
+        where = f"{src}:{line0 + k}: section '## {section}'"
+        candidates = by_shape.get(_shape(line))
+        if candidates:
+            best = max(candidates, key=lambda want: sum(map(same_number, nums, want)))
+            diffs = [f"{a} (data: {b})" for a, b in zip(nums, best, strict=True) if not same_number(a, b)]
+            if diffs:
+                problems.append(f"{where}: {', '.join(diffs)} in {line.strip()!r}")
         else:
-            pairs = []
-            for k, line in zip(range(i1, i2), got, strict=True):
-                if _NUMBER.search(line) or _IMAGE.search(line):
-                    problems.append(
-                        f"{src}:{line0 + k}: section '## {section}': line not computed from the data: "
-                        f"{line.strip()!r}"
-                    )
-            for line in want:
-                if _NUMBER.search(line) or _IMAGE.search(line):
-                    where = line0 + i1
-                    problems.append(
-                        f"{src}:{where}: section '## {section}': line missing, the data gives "
-                        f"{line.strip()!r}"
-                    )
-        for k, g, w in pairs:
-            gn, wn = _NUMBER.findall(g), _NUMBER.findall(w)
-            if gn == wn:
-                continue  # prose reworded, numbers intact
-            if len(gn) == len(wn):
-                diffs = [f"{a} (data: {b})" for a, b in zip(gn, wn, strict=True) if a != b]
+            foreign = [n for n in nums if n not in tokens and not any(same_number(n, t) for t in tokens)]
+            if foreign:
                 problems.append(
-                    f"{src}:{line0 + k}: section '## {section}': {', '.join(diffs)} in {g.strip()!r}"
-                )
-            else:
-                problems.append(
-                    f"{src}:{line0 + k}: section '## {section}': numbers {gn} differ from the data "
-                    f"{wn} in {g.strip()!r}"
+                    f"{where}: {', '.join(foreign)} not computed from the data, in {line.strip()!r}"
                 )
     return problems

@@ -266,3 +266,22 @@ def test_review_finds_the_dataset_from_the_front_matter(synthetic_ds, tmp_path, 
     assert cards.review(card) == []
     fm = yaml.safe_load(card.read_text().split("---\n")[1])
     assert fm["dataset_id"] == "reaching-circle8-h0.90"
+
+
+def test_number_tokens_agree_to_the_precision_the_card_shows():
+    assert cards.same_number("65.4341", "65.43411600299002") and cards.same_number("75", "75.0")
+    assert cards.same_number("1.2e+06", "1200000") and cards.same_number("-0.00", "0.00")
+    assert not cards.same_number("1.60", "1.61") and not cards.same_number("3", "4")
+
+
+def test_reformatted_and_reordered_numbers_of_the_data_review_clean(synthetic_ds, tmp_path):
+    """A card of an older template (other precision, other row order) is fine while its numbers are right."""
+
+    def edit(s):
+        s = s.replace("720 frames (7.20 s)", "720 frames (7.2 s)")
+        a, b = "| train | 2 |\n", "| test | 1 |\n"
+        return s.replace(a + b, b + a)
+
+    card = _edited_copy(synthetic_ds, tmp_path, edit)
+    assert "(7.2 s)" in card.read_text() and "| test | 1 |\n| train | 2 |" in card.read_text()
+    assert cards.review(card, dataset=synthetic_ds) == []
