@@ -200,6 +200,15 @@ def _type_problems(episodes: list, channels: list, provenance: object) -> list[s
     bad_ch = [i for i, c in enumerate(channels) if not isinstance(c, ChannelSpec)]
     if bad_ch:
         problems.append(f"channels: items {bad_ch[:10]} are not schemas.ChannelSpec")
+    for i, c in enumerate(channels):
+        if isinstance(c, ChannelSpec):  # validated again: a spec may have been changed or model_construct-ed
+            try:
+                ChannelSpec.model_validate(c.model_dump())
+            except pydantic.ValidationError as err:
+                problems += [
+                    f"channels[{i}] ({c.name!r}): {e['msg'].removeprefix('Value error, ')}"
+                    for e in err.errors()
+                ]
     if not isinstance(provenance, Provenance):
         problems.append(f"provenance: a schemas.Provenance is needed, not {type(provenance).__name__}")
     return problems

@@ -118,6 +118,7 @@ def test_missing_channel_is_refused_and_nothing_written(make_dataset, tiny_episo
 
 
 def test_wrong_unit_is_refused(make_dataset):
+    make_dataset()  # a good version exists
     before = snapshot(data_root())
     with pytest.raises(ValueError, match="names unit 'deg' in its suffix but declares 'm'"):
         channels = [
@@ -125,6 +126,18 @@ def test_wrong_unit_is_refused(make_dataset):
             for c in specs(SYNTHETIC_CHANNELS)
         ]
         make_dataset(channels=channels)
+    assert snapshot(data_root()) == before
+
+
+def test_wrong_unit_set_after_validation_is_caught_by_the_writer(make_dataset):
+    make_dataset()
+    before = snapshot(data_root())
+    channels = specs(SYNTHETIC_CHANNELS)
+    channels[4] = channels[4].model_copy(update={"unit": "furlong"})  # model_copy does not validate
+    with pytest.raises(
+        DatasetValidationError, match="channels\\[4\\] \\('elbow_flexion_deg'\\): unit 'furlong'"
+    ):
+        make_dataset(version="1.0.1", channels=channels)
     assert snapshot(data_root()) == before
 
 
@@ -141,14 +154,16 @@ def test_wrong_unit_in_a_manifest_on_disk_is_a_clear_error(make_dataset):
 
 
 def test_nan_is_refused_with_its_place(make_dataset, tiny_episodes):
+    make_dataset()  # a good version exists
+    before = snapshot(data_root())
     episodes = tiny_episodes()
     episodes[2].channels["shoulder_rotation_deg"][5] = np.nan
     with pytest.raises(
         DatasetValidationError,
         match="episode 'ep002', channel 'shoulder_rotation_deg': 1 NaN/inf value\\(s\\), first at frame 5",
     ):
-        make_dataset(episodes=episodes)
-    assert snapshot(data_root()) == {}
+        make_dataset(version="1.0.1", episodes=episodes)
+    assert snapshot(data_root()) == before
 
 
 def test_every_problem_is_listed_at_once(make_dataset, tiny_episodes):
