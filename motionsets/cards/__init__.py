@@ -182,6 +182,23 @@ def figure_refs(episodes, stats: DatasetStats, figures_dirname: str = FIGURES_DI
     ]
 
 
+def hdf5_layout_text() -> str:
+    """The layout block of :mod:`motionsets.store.hdf5`'s docstring (the one description of the layout)."""
+    import textwrap
+
+    from motionsets.store import hdf5
+
+    doc = hdf5.__doc__ or ""
+    _, sep, rest = doc.partition("::\n")
+    block = []
+    for line in rest.split("\n") if sep else []:
+        if line.strip() and not line.startswith(" "):
+            break
+        block.append(line)
+    text = textwrap.dedent("\n".join(block)).strip("\n")
+    return text or "see motionsets.store.hdf5"
+
+
 def _template():
     import jinja2
 
@@ -262,6 +279,7 @@ def render_text(
         compression_level=COMPRESSION_LEVEL,
         chunk_frames=CHUNK_FRAMES,
         data_sha256=data_entry.sha256 if data_entry else "unknown",
+        h5_layout=hdf5_layout_text(),
         study_citation=STUDY_CITATION,
     )
     return re.sub(r"\n{3,}", "\n\n", text).rstrip("\n") + "\n"

@@ -285,3 +285,15 @@ def test_reformatted_and_reordered_numbers_of_the_data_review_clean(synthetic_ds
     card = _edited_copy(synthetic_ds, tmp_path, edit)
     assert "(7.2 s)" in card.read_text() and "| test | 1 |\n| train | 2 |" in card.read_text()
     assert cards.review(card, dataset=synthetic_ds) == []
+
+
+def test_card_hdf5_layout_names_the_attributes_the_file_has(synthetic_ds):
+    import h5py
+
+    text = (synthetic_ds.path / "card.md").read_text()
+    section = text.split("## HDF5 layout\n", 1)[1].split("\n## ", 1)[0]
+    with h5py.File(synthetic_ds.path / "data.h5", "r") as f:
+        group = f["episodes"]["ep000"]
+        names = [*f.attrs, *group.attrs, *group["elbow_flexion_deg"].attrs]
+    assert names and all(name in section for name in names), (names, section)
+    assert synthetic_ds.manifest.files["data.h5"].sha256 in section
