@@ -2,11 +2,11 @@
 
 import numpy as np
 import pytest
+from ue_adl_files import real_ue_adl_dir
 
 from motionsets import conventions as cv
 from motionsets.real import protocol as pr
 from motionsets.real import ue_adl
-from tests.motionsets.real.conftest import real_ue_adl_dir
 
 
 def test_targets_lie_on_the_table_at_the_reach():

@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
+from ue_adl_files import HEADER, real_ue_adl_dir, trial_curves, write_table, write_trial
 
 from motionsets.real import RealDataImportError, ue_adl
-from tests.motionsets.real.conftest import HEADER, real_ue_adl_dir, trial_curves, write_table, write_trial
 
 
 def test_subject_table_is_read_in_metres(fake_db):
