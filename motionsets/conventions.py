@@ -36,8 +36,16 @@ it is estimated here from the data of its 12 subjects (see ``motionsets.real.ue_
 - wrist: kept with the simulator's signs (not verifiable from these tasks).
 Sequence: ``R_thorax_humerus = Rz(h) Ry(-e) Rx(r) R_ref``, ``R_ref`` = the forward-horizontal arm. This
 sequence is singular with the arm hanging (e = -90 deg), a posture these tasks never reach (e >= -57 deg).
-The zero offsets of rotation and pronation are not identifiable from the data; the signs are (that is what the
-correlations of the human-likeness report depend on). Left-arm trials in UE_ADL follow the same anatomical signs
+How sure each part is: elbow flexion (sign and zero), shoulder "flexion" (sign: it rises in every reach and in
+combing; the zero is not the hanging arm), horizontal ab-adduction (sign: the across target reads ~22 deg more
+than the forward one in all 12 subjects) and forearm pronation-supination (sign: flat hands on the table are
+the most negative, palm-to-forehead and cup-holding postures read higher) are well supported. The rotation sign
+is the least certain: the anatomy of the comb-hair task (the hand moving back over the head) supports
+external-positive, while forward kinematics weakly prefers internal-positive (its fingertip speed correlates
+with the measured finger velocity at r = 0.80 vs 0.77). Zero offsets are not identifiable; forward kinematics
+under this convention does not reproduce straight reaches (median path/chord 1.5), so positions computed from
+UE_ADL angles are estimates. Pearson correlations (the human-likeness report) are offset-free, and the
+benchmark's elbow outputs do not depend on the rotation sign. Left-arm trials in UE_ADL follow the same anatomical signs
 as right-arm ones (the lab mirrored them), so the same convention holds for both sides.
 """
 
