@@ -12,7 +12,9 @@ Channel descriptions are in the root's ``channels`` attribute (and the manifest)
 every dataset: each HDF5 attribute costs about a third of what creating a dataset costs.
 
 Byte-reproducible: no timestamps (``track_times=False``), creation order tracked, fixed attribute order.
-gzip (not lzf) so that any HDF5 reader (h5py, MATLAB, HDFView) opens it.
+gzip (not lzf) so that any HDF5 reader (h5py, MATLAB, HDFView) opens it. File format of HDF5 1.10 (``libver``
+v110): its chunk indexes make a file of many short episodes about 4x smaller than the 1.8 format; readers need
+HDF5 >= 1.10 (2016).
 """
 
 from __future__ import annotations
@@ -45,7 +47,7 @@ def write_h5(
     angle_convention: str,
 ) -> None:
     """Write ``episodes`` to a new file ``path`` (validated before, by :mod:`motionsets.store.validate`)."""
-    with h5py.File(path, "w", libver=("earliest", "v110"), track_order=True) as f:
+    with h5py.File(path, "w", libver=("v110", "v110"), track_order=True) as f:
         f.attrs["layout"] = LAYOUT
         f.attrs["dataset_id"] = dataset_id
         f.attrs["version"] = version

@@ -374,3 +374,22 @@ def test_newer_data_layout_is_refused(make_dataset):
     path.write_text(json.dumps(data, indent=2))
     with pytest.raises(motionsets.MotionsetsError, match="data layout 'motionsets-hdf5-2.0' is not one"):
         motionsets.load("tiny")
+
+
+GOLDEN = Path(__file__).parent / "test_store_golden"
+
+
+def test_golden_dataset_of_layout_1_0_still_loads(tiny_episodes):
+    """A dataset written by the first store (layout motionsets-hdf5-1.0, manifest 1.0) must stay readable.
+
+    Made once with ``write_dataset(dataset_id="tiny", version="1.0.0", episodes=tiny_episodes(2, 20),
+    channels=specs(SYNTHETIC_CHANNELS), provenance=tiny_provenance(), ...)``. Never regenerate it: a change
+    that breaks this test breaks every published dataset (bump the layout or schema version instead).
+    """
+    ds = motionsets.load(GOLDEN / "tiny" / "1.0.0")
+    assert ds.manifest.schema_version == "1.0" and ds.manifest.storage.layout == "motionsets-hdf5-1.0"
+    assert ds.manifest.splits == {"train": ["ep000"], "test": ["ep001"]}
+    for got, want in zip(ds.episodes, tiny_episodes(2, 20), strict=True):
+        assert got.meta.episode_id == want.meta.episode_id
+        for name, arr in want.channels.items():
+            np.testing.assert_array_equal(got[name], arr)
