@@ -58,7 +58,15 @@ def list_datasets(root: str | Path | None = None) -> list[DatasetListing]:
 
 
 def _looks_like_path(x: str | os.PathLike) -> bool:
-    return isinstance(x, os.PathLike) or os.sep in str(x) or "/" in str(x) or str(x).startswith(".")
+    """A PathLike, a string with a path separator or a leading dot, or the name of an existing folder."""
+    text = str(x)
+    return (
+        isinstance(x, os.PathLike)
+        or os.sep in text
+        or "/" in text
+        or text.startswith(".")
+        or Path(text).is_dir()
+    )
 
 
 def resolve(
@@ -67,7 +75,8 @@ def resolve(
     """The folder of a dataset version.
 
     ``id_or_path``: a dataset id (``reaching-circle8-h0.90``), a reference (``...@1.0.0``), a version folder
-    (holding ``manifest.json``), or a ``<root>/<id>`` folder. ``version`` None means the newest. Raises
+    (holding ``manifest.json``), or a ``<root>/<id>`` folder. A string is a path when it is a ``PathLike``,
+    holds a ``/``, starts with ``.``, or names an existing folder. ``version`` None means the newest. Raises
     :class:`DatasetNotFoundError` naming the places searched and the versions that exist.
     """
     if _looks_like_path(id_or_path):

@@ -89,3 +89,9 @@ def test_shipped_releases_are_found_after_the_data_root(make_dataset, monkeypatc
     assert motionsets.load("tiny").path == paths.data_root() / "tiny" / "1.0.0"
     listing = {(d.dataset_id, d.version): d.shipped for d in motionsets.list_datasets()}
     assert listing == {("only-shipped", "0.9.0"): True, ("tiny", "1.0.0"): False}
+
+
+def test_a_folder_name_in_the_working_directory_is_a_path(make_dataset, monkeypatch):
+    folder = make_dataset()
+    monkeypatch.chdir(folder.parent)
+    assert motionsets.load("1.0.0").path == Path("1.0.0")
