@@ -19,11 +19,13 @@ What the import does (each is recorded in the manifest):
   same signs for both arms (their start and target postures agree between sides to a few degrees), so they
   already read as their mirror-image right arm. Filter ``side="right"`` for right arms only.
 - Convention anomalies are detected statistically (:func:`detect_sign_anomalies`): a subject whose curves of a
-  channel match the other subjects' median much better negated than as given, across most (task, side)
-  groups. In this database that finds one subject with shoulder flexion, forearm pronation and scapula-Y of the
-  opposite sign. The default treatment (``anomalies="correct"``) negates those channels of that subject and
-  records ``extra["sign_corrected"]`` on each of its episodes; ``"keep"`` leaves the values and records
-  ``extra["sign_anomaly"]``; ``"drop"`` leaves the subject out.
+  channel match the other subjects' median much better negated than as given, in most (task, side) groups
+  (subject-wide), or, within one task, negated in value and mirrored in shape on both sides. In this database
+  that finds one subject (ADL009) with shoulder flexion, forearm pronation and scapula-Y of the opposite sign
+  in every task, its shoulder rotation opposite in both reaching tasks and its wrist deviation opposite in
+  drinking and combing. The default treatment (``anomalies="correct"``) negates those channels of that subject
+  in those tasks and records ``extra["sign_corrected"]`` on each episode concerned; ``"keep"`` leaves the
+  values and records ``extra["sign_anomaly"]``; ``"drop"`` leaves the subject out.
 - Bad files (missing column, unknown subject, non-numeric or empty cell, empty trial, unexpected name) are
   reported with file and line and skipped; the other files are imported.
 """
@@ -60,6 +62,7 @@ __all__ = [
     "SOURCE",
     "TASKS",
     "SignAnomaly",
+    "SignScore",
     "SubjectInfo",
     "UEADLConfig",
     "UEADLImport",
@@ -70,6 +73,7 @@ __all__ = [
     "read_subjects",
     "read_trial",
     "run",
+    "sign_scores",
 ]
 
 DATASET_ID = "ue-adl"
@@ -394,17 +398,35 @@ def _read_trial(path: Path, subjects: Mapping[str, SubjectInfo], out: list[Impor
 
 
 class SignAnomaly(BaseModel):
-    """A subject whose channel fits the other subjects far better negated: ``log_rms_ratio`` is the mean over
-    (task, side) groups of ``ln(RMS(x - ref) / RMS(-x - ref))`` (ref = median of the others' mean curves)."""
+    """A subject whose channel has the opposite sign to the other subjects', in every task (``tasks`` None) or in
+    the tasks listed. ``log_rms_ratio`` is the mean over the (task, side) groups concerned of
+    ``ln(RMS(x - ref) / RMS(-x - ref))``, ``shape_r`` the median Pearson r of x with ref (x = the subject's mean
+    time-normalised curve, ref = the median of the other subjects' mean curves)."""
 
     model_config = ConfigDict(extra="forbid")
 
     subject: str
     channel: str
+    tasks: list[str] | None = Field(default=None, description="None: all tasks (a subject-wide sign)")
     log_rms_ratio: float
+    shape_r: float
     groups_flipped: int
     groups: int
     treatment: Literal["corrected", "kept", "dropped"] = "corrected"
+
+    def applies_to(self, task: str) -> bool:
+        return self.tasks is None or task in self.tasks
+
+
+class SignScore(BaseModel):
+    """Sign evidence of one subject's channel in one (task, side) group (see :class:`SignAnomaly`)."""
+
+    model_config = ConfigDict(extra="forbid", frozen=True)
+
+    task: str
+    side: str | None
+    log_rms_ratio: float
+    shape_r: float
 
 
 def _mean_curve(episodes: Sequence[Episode], channel: str, n_points: int) -> np.ndarray:
@@ -416,18 +438,22 @@ def _mean_curve(episodes: Sequence[Episode], channel: str, n_points: int) -> np.
     return np.mean(curves, axis=0)
 
 
+def _pearson(a: np.ndarray, b: np.ndarray) -> float:
+    da, db = a - a.mean(), b - b.mean()
+    den = np.sqrt(np.sum(da**2) * np.sum(db**2))
+    return float(np.sum(da * db) / den) if den > 0 else 0.0
+
+
 def sign_scores(
     episodes: Sequence[Episode], channels: Sequence[str] = ANOMALY_CHANNELS, n_points: int = 101
-) -> dict[tuple[str, str], list[float]]:
-    """Per (subject, channel): one score per (task, side) group, ``ln(RMS(x - ref) / RMS(-x - ref))`` with x
-    the subject's mean time-normalised curve and ref the median of the other subjects' (>= 3 of them); a
-    positive score means the negated curve fits better."""
+) -> dict[tuple[str, str], list[SignScore]]:
+    """Per (subject, channel): one :class:`SignScore` per (task, side) group that has at least 4 subjects."""
     groups: dict[tuple[str, str | None], dict[str, list[Episode]]] = defaultdict(lambda: defaultdict(list))
     for ep in episodes:
         if ep.meta.subject is not None:
             groups[(ep.meta.task, ep.meta.side)][ep.meta.subject].append(ep)
-    scores: dict[tuple[str, str], list[float]] = defaultdict(list)
-    for by_subject in groups.values():
+    scores: dict[tuple[str, str], list[SignScore]] = defaultdict(list)
+    for (task, side), by_subject in sorted(groups.items(), key=lambda kv: (kv[0][0], str(kv[0][1]))):
         if len(by_subject) < 4:
             continue
         for channel in channels:
@@ -439,7 +465,14 @@ def sign_scores(
                 same = np.sqrt(np.mean((x - ref) ** 2))
                 flip = np.sqrt(np.mean((-x - ref) ** 2))
                 if same > 0 and flip > 0:
-                    scores[(s, channel)].append(float(np.log(same / flip)))
+                    scores[(s, channel)].append(
+                        SignScore(
+                            task=task,
+                            side=side,
+                            log_rms_ratio=float(np.log(same / flip)),
+                            shape_r=_pearson(x, ref),
+                        )
+                    )
     return dict(scores)
 
 
@@ -448,21 +481,52 @@ def detect_sign_anomalies(
     channels: Sequence[str] = ANOMALY_CHANNELS,
     threshold: float = 1.0,
     min_fraction: float = 0.75,
+    task_threshold: float = 0.25,
+    task_shape_r: float = -0.5,
 ) -> list[SignAnomaly]:
-    """Subjects whose channel has the opposite sign to the others: mean score (see :func:`sign_scores`) above
-    ``threshold`` (the negated curve is e times closer) and positive in at least ``min_fraction`` of the
-    groups. In UE_ADL the other subjects' largest mean score on any angle channel is 0.1; the flagged ones ~2."""
+    """Channels of a subject with the opposite sign to the other subjects, from the data alone.
+
+    - subject-wide: the mean ``log_rms_ratio`` over all groups is above ``threshold`` (the negated curve is e
+      times closer) and positive in at least ``min_fraction`` of them;
+    - in one task: otherwise, every side of that task has ``log_rms_ratio > task_threshold`` and a shape
+      correlation below ``task_shape_r`` (values and shape both mirrored).
+    In UE_ADL the other eleven subjects' largest subject-wide score is 0.1 (the flagged ones ~2) and no other
+    subject meets the task criterion in any task."""
     out = []
     for (subject, channel), sc in sorted(sign_scores(episodes, channels).items()):
-        flipped = sum(s > 0 for s in sc)
-        if np.mean(sc) > threshold and flipped >= min_fraction * len(sc):
+        ratios = [g.log_rms_ratio for g in sc]
+        flipped = sum(r > 0 for r in ratios)
+        if np.mean(ratios) > threshold and flipped >= min_fraction * len(sc):
             out.append(
                 SignAnomaly(
                     subject=subject,
                     channel=channel,
-                    log_rms_ratio=round(float(np.mean(sc)), 3),
+                    log_rms_ratio=round(float(np.mean(ratios)), 3),
+                    shape_r=round(float(np.median([g.shape_r for g in sc])), 3),
                     groups_flipped=flipped,
                     groups=len(sc),
+                )
+            )
+            continue
+        by_task: dict[str, list[SignScore]] = defaultdict(list)
+        for g in sc:
+            by_task[g.task].append(g)
+        tasks = sorted(
+            t
+            for t, gs in by_task.items()
+            if all(g.log_rms_ratio > task_threshold and g.shape_r < task_shape_r for g in gs)
+        )
+        if tasks:
+            gs = [g for t in tasks for g in by_task[t]]
+            out.append(
+                SignAnomaly(
+                    subject=subject,
+                    channel=channel,
+                    tasks=tasks,
+                    log_rms_ratio=round(float(np.mean([g.log_rms_ratio for g in gs])), 3),
+                    shape_r=round(float(np.median([g.shape_r for g in gs])), 3),
+                    groups_flipped=len(gs),
+                    groups=len(gs),
                 )
             )
     return out
@@ -529,16 +593,17 @@ def import_ue_adl(
     found = detect_sign_anomalies(unique)
     treatment = {"correct": "corrected", "keep": "kept", "drop": "dropped"}[anomalies]
     found = [a.model_copy(update={"treatment": treatment}) for a in found]
-    by_subject: dict[str, list[str]] = defaultdict(list)
+    by_subject: dict[str, list[SignAnomaly]] = defaultdict(list)
     for a in found:
-        by_subject[a.subject].append(a.channel)
+        by_subject[a.subject].append(a)
+    dropped = {a.subject for a in found}
     treated = []
     for ep in unique:
-        flagged = by_subject.get(ep.meta.subject or "")
+        flagged = [a.channel for a in by_subject.get(ep.meta.subject or "", []) if a.applies_to(ep.meta.task)]
+        if anomalies == "drop" and ep.meta.subject in dropped:
+            continue
         if not flagged:
             treated.append(ep)
-            continue
-        if anomalies == "drop":
             continue
         extra = dict(ep.meta.extra)
         channels = dict(ep.channels)
@@ -592,7 +657,11 @@ def _description(result: UEADLImport, anomalies: str) -> str:
         ),
     ]
     if result.anomalies:
-        desc = ", ".join(f"{a.subject} {a.channel} (score {a.log_rms_ratio})" for a in result.anomalies)
+        desc = ", ".join(
+            f"{a.subject} {a.channel} ({'all tasks' if a.tasks is None else ', '.join(a.tasks)}; score "
+            f"{a.log_rms_ratio}, shape r {a.shape_r})"
+            for a in result.anomalies
+        )
         how = {
             "correct": "negated to the majority's sign (extra.sign_corrected)",
             "keep": "kept as recorded (extra.sign_anomaly)",
@@ -685,7 +754,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     manifest = read_manifest(path)
     print(f"wrote {path}: {manifest.counts.n_episodes} episodes, {manifest.counts.n_frames} frames")
     for a in manifest.variation.get("convention_anomalies", []):
-        print(f"anomaly: {a['subject']} {a['channel']} score {a['log_rms_ratio']} -> {a['treatment']}")
+        where = "all tasks" if a["tasks"] is None else ",".join(a["tasks"])
+        print(
+            f"anomaly: {a['subject']} {a['channel']} ({where}) score {a['log_rms_ratio']} -> {a['treatment']}"
+        )
     for p in manifest.variation.get("import_problems", []):
         print(f"problem: {p}", file=sys.stderr)
     return 0

@@ -44,18 +44,29 @@ def test_import_of_new_subjects_gives_episodes_with_metadata(fake_db):
 def test_opposite_sign_subject_is_found_from_the_data_and_corrected(fake_db):
     root, _, flipped = fake_db
     result = ue_adl.import_ue_adl(root, anomalies="correct")
-    found = {(a.subject, a.channel) for a in result.anomalies}
-    assert found == {(flipped, "shoulder_flexion_deg"), (flipped, "forearm_pronation_deg")}
+    found = {(a.subject, a.channel, None if a.tasks is None else tuple(a.tasks)) for a in result.anomalies}
+    assert found == {
+        (flipped, "shoulder_flexion_deg", None),
+        (flipped, "forearm_pronation_deg", None),
+        ("XYZ905", "shoulder_rotation_deg", ("reach_across",)),  # flipped in one task only
+    }
     ep = next(e for e in result.episodes if e.meta.episode_id == f"{flipped}_FR1")
     raw = np.loadtxt(root / flipped / f"{flipped}FR1angles.csv", delimiter=",", skiprows=1)
     np.testing.assert_array_equal(ep["shoulder_flexion_deg"], -raw[:, 5])  # corrected to the majority's sign
     assert ep.meta.extra["sign_corrected"] == "forearm_pronation_deg,shoulder_flexion_deg"
+    across = next(e for e in result.episodes if e.meta.episode_id == "XYZ905_AL2")
+    forward = next(e for e in result.episodes if e.meta.episode_id == "XYZ905_FL2")
+    raw_a = np.loadtxt(root / "XYZ905" / "XYZ905AL2angles.csv", delimiter=",", skiprows=1)
+    raw_f = np.loadtxt(root / "XYZ905" / "XYZ905FL2angles.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(across["shoulder_rotation_deg"], -raw_a[:, 6])
+    np.testing.assert_array_equal(forward["shoulder_rotation_deg"], raw_f[:, 6])
+    assert "sign_corrected" not in forward.meta.extra
     kept = ue_adl.import_ue_adl(root, anomalies="keep")
     ep = next(e for e in kept.episodes if e.meta.episode_id == f"{flipped}_FR1")
     np.testing.assert_array_equal(ep["shoulder_flexion_deg"], raw[:, 5])
     assert "sign_anomaly" in ep.meta.extra
     dropped = ue_adl.import_ue_adl(root, anomalies="drop")
-    assert flipped not in {e.meta.subject for e in dropped.episodes}
+    assert {flipped, "XYZ905"}.isdisjoint({e.meta.subject for e in dropped.episodes})
 
 
 def test_bad_files_are_reported_with_file_and_line_and_the_rest_is_imported(fake_db):
@@ -117,7 +128,7 @@ def test_run_publishes_the_dataset_with_licence_source_and_anomalies(fake_db, tm
     assert m.provenance.source.license == "MIT"
     assert "github.com/MiaH-kin/UE_ADLdatabase" in m.provenance.source.url
     assert m.counts.n_episodes == 72
-    assert [a["subject"] for a in m.variation["convention_anomalies"]] == [flipped, flipped]
+    assert [a["subject"] for a in m.variation["convention_anomalies"]] == [flipped, flipped, "XYZ905"]
     assert "negated" in m.description
     assert m.variation["subjects"]["XYZ901"]["right_upper_arm_m"] == pytest.approx(0.305)
     assert len(ds.filter(subject="XYZ901", task="reach_forward", side="right").episodes) == 3
@@ -141,9 +152,11 @@ def test_real_database_imports_completely_and_finds_the_opposite_sign_subject():
     assert result.problems == []
     assert len(result.subjects) >= 12 and len(result.episodes) == 481
     assert len({e.meta.subject for e in result.episodes}) == 12
-    flagged = {(a.subject, a.channel) for a in result.anomalies}
-    assert ("ADL009", "shoulder_flexion_deg") in flagged
-    assert {a.subject for a in result.anomalies} == {"ADL009"}
+    flagged = {(a.subject, a.channel): a.tasks for a in result.anomalies}
+    assert {a.subject for a in result.anomalies} == {"ADL009"}  # nobody else
+    assert flagged[("ADL009", "shoulder_flexion_deg")] is None  # every task
+    assert flagged[("ADL009", "forearm_pronation_deg")] is None
+    assert flagged[("ADL009", "shoulder_rotation_deg")] == ["reach_across", "reach_forward"]
     right_reaches = [
         e
         for e in result.episodes

@@ -51,7 +51,9 @@ def real_ue_adl_dir() -> Path | None:
     return p if (p / "ADLinfo.xlsx").is_file() else None
 
 
-def trial_curves(task: str, n: int, rng: np.random.Generator, flip_flexion: bool = False) -> np.ndarray:
+def trial_curves(
+    task: str, n: int, rng: np.random.Generator, flip_flexion: bool = False, flip_rotation: bool = False
+) -> np.ndarray:
     """Plausible curves (T, 11) for one trial: a minimum-jerk blend from a start to an end posture."""
     tau = np.linspace(0, 1, n)
     s = 10 * tau**3 - 15 * tau**4 + 6 * tau**5
@@ -66,6 +68,8 @@ def trial_curves(task: str, n: int, rng: np.random.Generator, flip_flexion: bool
     if flip_flexion:
         out[:, 5] *= -1
         out[:, 8] *= -1
+    if flip_rotation:
+        out[:, 6] *= -1
     return out
 
 
