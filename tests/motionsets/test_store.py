@@ -393,3 +393,10 @@ def test_golden_dataset_of_layout_1_0_still_loads(tiny_episodes):
         assert got.meta.episode_id == want.meta.episode_id
         for name, arr in want.channels.items():
             np.testing.assert_array_equal(got[name], arr)
+
+
+def test_same_inputs_give_identical_bytes_card_and_figures_included(make_dataset, tiny_episodes, tmp_path):
+    pytest.importorskip("motionsets.cards")
+    folders = [make_dataset(root=tmp_path / k, episodes=tiny_episodes(2, 30), card=True) for k in "ab"]
+    files = [{p.relative_to(f): p.read_bytes() for p in f.rglob("*") if p.is_file()} for f in folders]
+    assert "card.md" in {str(k) for k in files[0]} and files[0] == files[1]
