@@ -229,18 +229,35 @@ def _to_sim(R_bvh: np.ndarray, side: str) -> np.ndarray:
 def arm_angles(data: BVHData, side: str = "right") -> dict[str, np.ndarray]:
     """The seven angle channels (deg, ``motionsets-arm-v1``) and ``time_s`` of one arm of a BVH recording.
 
-    Raises ``KeyError`` naming the file and the joints it has when one of the arm joints
-    (:data:`ARM_JOINTS`) is missing."""
+    Raises :class:`RealDataImportError` naming the file, the line and what the file has instead when one of the
+    arm joints (:data:`ARM_JOINTS`) is missing."""
     if side not in ("right", "left"):
         raise ValueError(f"side must be 'right' or 'left', got {side!r}")
     Side = side.capitalize()
     names = {role: pattern.format(side=Side) for role, pattern in ARM_JOINTS.items()}
     missing = [n for n in names.values() if n not in data.joints]
     if missing:
-        raise KeyError(
-            f"{data.path}: unknown arm joint(s) {missing}: expected Axis Neuron names {list(names.values())}; "
-            f"the file has {', '.join(data.joints)}"
-        )
+        expected = list(names.values())
+        problems = []
+        for name in missing:
+            # point at what the file has where the missing joint should be: the children of its expected parent
+            k = expected.index(name)
+            parent = next((expected[i] for i in range(k - 1, -1, -1) if expected[i] in data.joints), None)
+            if parent is not None:
+                kids = [f"{c} (line {data.joints[c].line})" for c in data.joints[parent].children] or [
+                    "nothing"
+                ]
+                where = f"under {parent} the file has {', '.join(kids)}"
+                line = data.joints[parent].line
+            else:
+                where = f"the file has {', '.join(data.joints)}"
+                line = None
+            problems.append(
+                ImportProblem.at(
+                    data.path, f"unknown arm joint: no {name!r} (Axis Neuron names {expected}); {where}", line
+                )
+            )
+        raise RealDataImportError(problems, f"arm_angles ({side} arm)")
     thorax_name = data.joint(names["shoulder_girdle"]).parent
     thorax = data.global_rotations(thorax_name) if thorax_name else np.eye(3)
     g_hum = data.global_rotations(names["humerus"])

@@ -123,8 +123,12 @@ def test_unknown_joint_names_the_file_and_the_joints_it_has(tmp_path):
     path = tmp_path / "renamed.bvh"
     write_known(path, arm="UpperArm")
     data = bvh.read_bvh(path)
-    with pytest.raises(KeyError, match=r"renamed.bvh: unknown arm joint\(s\) \['RightArm'\].*RightUpperArm"):
+    with pytest.raises(RealDataImportError) as err:
         bvh.arm_angles(data, "right")
+    msg = str(err.value)
+    shoulder_line = data.joints["RightShoulder"].line
+    assert f"renamed.bvh:{shoulder_line}: unknown arm joint: no 'RightArm'" in msg
+    assert f"under RightShoulder the file has RightUpperArm (line {data.joints['RightUpperArm'].line})" in msg
     with pytest.raises(KeyError, match="unknown joint 'Elbow'"):
         data.joint("Elbow")
 
