@@ -17,11 +17,13 @@ a right arm.
 
 from __future__ import annotations
 
+import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
+from motionsets.channels import COMMON_CHANNELS, specs
 from motionsets.conventions import (
     ANGLE_CHANNELS,
     WRIST_AXES,
@@ -31,7 +33,9 @@ from motionsets.conventions import (
     rot,
     shoulder_angles,
 )
+from motionsets.episode import Episode
 from motionsets.real.errors import ImportProblem, RealDataImportError
+from schemas import ChannelSpec, EpisodeMeta
 
 __all__ = [
     "ARM_JOINTS",
@@ -39,8 +43,11 @@ __all__ = [
     "BVHData",
     "BVHJoint",
     "arm_angles",
+    "channel_specs",
     "format_bvh",
+    "import_bvh_files",
     "read_bvh",
+    "read_bvh_episode",
 ]
 
 #: Axis Neuron names of the arm joints, by role; ``{side}`` is ``Right`` or ``Left``.
@@ -316,3 +323,38 @@ def format_bvh(
     out += ["MOTION", f"Frames: {len(motion)}", f"Frame Time: {frame_time_s:.7f}"]
     out += [" ".join(f"{x:.6f}" for x in row) for row in np.asarray(motion, dtype=float)]
     return "\n".join(out) + "\n"
+
+
+def channel_specs() -> list[ChannelSpec]:
+    """Channels of an episode made by :func:`read_bvh_episode` (time and the seven angles, simulator convention)."""
+    return specs(COMMON_CHANNELS)
+
+
+def read_bvh_episode(path: str | Path, meta: EpisodeMeta, side: str = "right") -> Episode:
+    """One BVH recording as an :class:`~motionsets.episode.Episode` (``time_s`` + the seven angles of ``side``,
+    ``motionsets-arm-v1``) with metadata ``meta`` (:class:`schemas.EpisodeMeta`)."""
+    return Episode(meta=meta, channels=arm_angles(read_bvh(path), side))
+
+
+def import_bvh_files(
+    paths, *, side: str = "right", task: str = "recording", subject: str | None = None
+) -> tuple[list[Episode], list[ImportProblem]]:
+    """Every BVH file as one episode (id = file stem made safe, trial = order); returns ``(episodes, problems)``:
+    a malformed file or one without the arm's joints is reported (file and line) and skipped."""
+    episodes, problems = [], []
+    for trial, p in enumerate(sorted(Path(x) for x in paths), start=1):
+        eid = re.sub(r"[^A-Za-z0-9_.\-]", "_", p.stem) or f"trial{trial}"
+        meta = EpisodeMeta(
+            episode_id=eid,
+            task=task,
+            subject=subject,
+            side=side,
+            trial=trial,
+            source="real",
+            extra={"file": p.name},
+        )
+        try:
+            episodes.append(read_bvh_episode(p, meta, side))
+        except RealDataImportError as err:
+            problems.extend(err.problems)
+    return episodes, problems

@@ -150,3 +150,25 @@ def test_malformed_bvh_names_the_line(tmp_path):
     path.write_text(text)
     with pytest.raises(RealDataImportError, match=r"take.bvh:\d+: unknown channel\(s\) \['Wrotation'\]"):
         bvh.read_bvh(path)
+
+
+def test_bvh_files_become_a_publishable_dataset_and_bad_ones_are_reported(tmp_path):
+    import motionsets
+    from motionsets.provenance import make_provenance
+
+    ang = write_known(tmp_path / "take1.bvh")
+    write_known(tmp_path / "take2.bvh", arm="UpperArm")  # no RightArm: reported, skipped
+    episodes, problems = bvh.import_bvh_files(sorted(tmp_path.glob("*.bvh")), subject="P1")
+    assert [e.meta.episode_id for e in episodes] == ["take1"]
+    assert len(problems) == 1 and "take2.bvh" in str(problems[0])
+    np.testing.assert_allclose(episodes[0]["elbow_flexion_deg"], ang["elbow_flexion_deg"], atol=1e-4)
+    path = motionsets.write_dataset(
+        "my-bvh",
+        "1.0.0",
+        episodes,
+        bvh.channel_specs(),
+        make_provenance("test"),
+        root=tmp_path / "data",
+        card=False,
+    )
+    assert motionsets.load(path).manifest.angle_convention == "motionsets-arm-v1"
