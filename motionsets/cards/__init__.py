@@ -143,7 +143,7 @@ def front_matter(
     manifest, stats: DatasetStats, configs: Sequence[ConfigEntry | dict] | None = None
 ) -> CardFrontMatter:
     """The card's front matter: Hub fields (license, task categories, tags, size) and the dataset identity."""
-    synthetic = all(e.source == "synthetic" for e in manifest.episodes)
+    synthetic = stats.synthetic
     tags = ["motionsets", "upper-limb", "arm-reaching", "joint-angles", "biomechanics", "prosthetics"]
     tags.append("synthetic" if synthetic else "motion-capture")
     if synthetic:
@@ -227,7 +227,7 @@ def render_text(
     stats = stats or compute_stats(episodes)
     fm = front_matter(manifest, stats, configs)
     p = manifest.provenance
-    synthetic = all(e.source == "synthetic" for e in manifest.episodes)
+    synthetic = stats.synthetic
     if synthetic:
         origin = "synthetic motion of a 7-DOF MuJoCo arm driven by a SAC policy"
     else:
@@ -240,7 +240,9 @@ def render_text(
         "task": "the episodes' `task`",
     }[stats.group_by]
     data_entry = manifest.files.get(manifest.storage.data_file)
-    tasks = ", ".join(f"{t} ({n} episodes)" for t, n in manifest.counts.episodes_per_task.items())
+    task_counts = Counter(ep.meta.task for ep in episodes)
+    tasks = ", ".join(f"{t} ({task_counts[t]} episodes)" for t in sorted(task_counts))
+    present = {ep.meta.episode_id for ep in episodes}  # a filtered view has fewer episodes than its manifest
     text = _template().render(
         front_matter=_front_matter_text(fm),
         title=fm.pretty_name,
@@ -255,7 +257,7 @@ def render_text(
         variation=_rows(manifest.variation, "variation"),
         sim_convention=manifest.angle_convention == ANGLE_CONVENTION,
         sim_convention_name=ANGLE_CONVENTION,
-        splits=[(k, len(v)) for k, v in (manifest.splits or {}).items()],
+        splits=[(k, sum(m in present for m in v)) for k, v in (manifest.splits or {}).items()],
         created=manifest.created_utc.strftime("%Y-%m-%d %H:%M:%S"),
         seeds=_seeds_text(p.seeds),
         policy=_rows(p.policy, "provenance.policy") if p.policy else [],

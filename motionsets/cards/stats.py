@@ -56,6 +56,7 @@ class DatasetStats:
     groups: list[GroupStats]
     overall: GroupStats
     subjects: list[GroupStats] = field(default_factory=list)
+    synthetic: bool = False  # every episode's source is "synthetic"
 
 
 def sample_interval_s(time_s: np.ndarray) -> float:
@@ -180,6 +181,7 @@ def compute_stats(episodes: Sequence) -> DatasetStats:
         groups=groups,
         overall=overall,
         subjects=subjects,
+        synthetic=all(ep.meta.source == "synthetic" for ep in episodes),
     )
 
 

@@ -32,11 +32,16 @@ PARQUET_TEMPLATE = "{split}-00000-of-00001.parquet"
 README_FILENAME = "README.md"
 
 
-def _splits(manifest) -> dict[str, list[str]]:
-    ids = [e.episode_id for e in manifest.episodes]
+def _splits(manifest, ids: list[str]) -> dict[str, list[str]]:
+    """Split name -> episode ids, for the episodes ``ids`` (all of a dataset, or those of a filtered view)."""
     if not manifest.splits:
         return {"train": ids}
-    out = {name: list(members) for name, members in manifest.splits.items() if members}
+    present = set(ids)
+    out = {}
+    for name, members in manifest.splits.items():
+        kept = [m for m in members if m in present]
+        if kept:
+            out[name] = kept
     assigned = {m for members in out.values() for m in members}
     rest = [i for i in ids if i not in assigned]
     if rest:
@@ -104,7 +109,7 @@ def export_hf(ds, out: Path, *, overwrite: bool = False, card: bool = True) -> P
     deep = [c.name for c in channels if len(c.shape) > 1]
     if deep:
         raise ExportError(f"channels {deep} have more than one dimension per frame: parquet lists hold one")
-    splits = _splits(manifest)
+    splits = _splits(manifest, [ep.meta.episode_id for ep in episodes])
     with staged_dir(out, overwrite=overwrite) as stage:
         (stage / DATA_DIRNAME).mkdir()
         data_files = []

@@ -114,9 +114,7 @@ def export_lerobot(
     rid = repo_id or globals()["repo_id"](manifest.dataset_id)
     fps = frame_rate_hz(episodes)
     mapping = feature_mapping(episodes)
-    robot = (
-        "motionsets-sim-arm-7dof" if all(e.source == "synthetic" for e in manifest.episodes) else "human-arm"
-    )
+    robot = "motionsets-sim-arm-7dof" if all(e.meta.source == "synthetic" for e in episodes) else "human-arm"
     with staged_dir(out, overwrite=overwrite) as stage:
         root = stage / ROOT_DIRNAME  # LeRobot makes its root itself and refuses an existing one
         lr = LeRobotDataset.create(

@@ -168,9 +168,9 @@ def export_minari(ds, out: Path, *, overwrite: bool = False, dataset_id: str | N
     description = (
         f"motionsets dataset {manifest.dataset_id} {manifest.version}. {manifest.description.strip()} "
         f"Mapping: {mapping} Episode i is the manifest's episode i "
-        f"({', '.join(e.episode_id for e in manifest.episodes[:3])}{', ...' if len(manifest.episodes) > 3 else ''})."
+        f"({', '.join(e.meta.episode_id for e in episodes[:3])}{', ...' if len(episodes) > 3 else ''})."
     ).strip()
-    synthetic = all(e.source == "synthetic" for e in manifest.episodes)
+    synthetic = all(e.meta.source == "synthetic" for e in episodes)
     prov = manifest.provenance
 
     out = Path(out)

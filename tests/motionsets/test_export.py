@@ -260,3 +260,17 @@ def test_lerobot_export_without_lerobot_names_the_venv_to_install(synthetic_ds, 
     with pytest.raises(ExportError, match="lerobot.*venv of its own"):
         export(synthetic_ds, "lerobot", tmp_path / "lr")
     assert not (tmp_path / "lr").exists()
+
+
+def test_a_filtered_view_exports_only_its_episodes(synthetic_ds, minari_root, tmp_path):
+    datasets = pytest.importorskip("datasets")
+    minari = pytest.importorskip("minari")
+    view = synthetic_ds.filter(episode_id=["ep001", "ep002"])
+    out = export(view, "hf", tmp_path / "view")
+    d = datasets.load_dataset(str(out), cache_dir=str(tmp_path / "cache"))
+    assert (d["train"].num_rows, d["test"].num_rows) == (80, 100)
+    assert set(d["train"]["episode_id"]) == {"ep001"}
+    assert cards.review(out / "README.md", dataset=view) == []
+    assert "| train | 1 |" in (out / "README.md").read_text()
+    export(view, "minari", minari_root, dataset_id="motionsets/view-v1")
+    assert minari.load_dataset("motionsets/view-v1").total_steps == 79 + 99
