@@ -86,7 +86,7 @@ class ReachingEnv(gym.Env):
     ## Episode
     Control at 100 Hz (timestep 2 ms, frame_skip 5). An episode visits ``target_order`` (default: every target
     once) and is truncated when the schedule ends; it never terminates. At reset the arm starts at an inverse
-    kinematics posture with the fingertip on the centre.
+    kinematics posture with the fingertip on the centre (seeded with ``start_posture_deg`` when given).
 
     ## Version history
     v0: first version.
@@ -106,6 +106,7 @@ class ReachingEnv(gym.Env):
         action_scale_rad: float = 0.05,
         frame_skip: int = 5,
         initial_noise_rad: float = 0.0,
+        start_posture_deg: tuple[float, ...] | None = None,
         render_mode: str | None = None,
     ):
         self.base_layout = resolve_layout(layout)
@@ -118,6 +119,9 @@ class ReachingEnv(gym.Env):
         self.action_scale_rad = float(action_scale_rad)
         self.frame_skip = int(frame_skip)
         self.initial_noise_rad = float(initial_noise_rad)
+        # a posture to start the reset's inverse kinematics from: the arm is redundant, and a human-like seed
+        # (e.g. the UE_ADL protocol's start posture) keeps the solution human-like
+        self.start_posture_rad = None if start_posture_deg is None else np.radians(np.asarray(start_posture_deg))
         self.render_mode = render_mode
         # fail now, not at the first reset, for a layout the arm cannot reach
         check_reachable(self.base_layout, self.base_desk_height_m, self.base_arm)
@@ -215,7 +219,7 @@ class ReachingEnv(gym.Env):
     def _initial_posture(self, start: np.ndarray) -> np.ndarray:
         key = tuple(np.round(start, 4))
         if key not in self._ik_cache:
-            q, _ = solve_ik(self.model, start)
+            q, _ = solve_ik(self.model, start, q_init=self.start_posture_rad)
             self._ik_cache[key] = q
         return self._ik_cache[key]
 
