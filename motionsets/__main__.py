@@ -1,0 +1,3 @@
+from motionsets.cli import main
+
+raise SystemExit(main())
