@@ -23,7 +23,8 @@ Where the movements come from:
 - synthetic: each ``phase == 1`` (out) run is a movement when a ``phase`` channel exists, else the whole
   episode; speed from ``fingertip_pos_m``. Synthetic angles are converted to the real dataset's convention
   before correlating. The task of a synthetic episode is its ``task`` when the real data has it, else
-  ``extra["ue_adl_task"]``, else ``task_map[target_id]``.
+  ``extra["ue_adl_task"]``, else ``task_map[target_id]`` (default: :data:`DEFAULT_TASK_MAP` when the dataset's
+  ``variation["layout"]`` is ``"ue-adl"``, none otherwise); episodes of no real task are left out.
 
 ``humanlike_report(real, synthetic, out_dir)`` writes ``humanlike.json`` and PNG figures into ``out_dir``;
 ``python -m motionsets.humanlike --real ue-adl --synthetic <id>`` does the same from the command line.
@@ -148,7 +149,7 @@ def movements(
     side: str | None = "right",
     to_convention: str | None = None,
     real_tasks: set[str] | None = None,
-    task_map: Mapping[int, str] = DEFAULT_TASK_MAP,
+    task_map: Mapping[int, str] | None = None,
     real_fk: bool = False,
 ) -> list[Movement]:
     """The movements of a dataset (see the module doc), angles in ``to_convention`` (default: the dataset's);
@@ -157,7 +158,10 @@ def movements(
     conv = manifest.angle_convention
     target_conv = to_convention or conv
     is_real = any(e.meta.source == "real" for e in ds.episodes)
-    subjects = manifest.variation.get("subjects", {}) if isinstance(manifest.variation, dict) else {}
+    variation = manifest.variation if isinstance(manifest.variation, dict) else {}
+    subjects = variation.get("subjects", {})
+    if task_map is None:
+        task_map = DEFAULT_TASK_MAP if str(variation.get("layout", "")).replace("_", "-") == "ue-adl" else {}
     view = ds.filter(side=side) if side is not None and is_real else ds
     out: list[Movement] = []
     for ep in view.episodes:
@@ -341,7 +345,7 @@ def humanlike_report(
     joints: Sequence[str] = DEFAULT_JOINTS,
     side: str | None = "right",
     n_points: int = 101,
-    task_map: Mapping[int, str] = DEFAULT_TASK_MAP,
+    task_map: Mapping[int, str] | None = None,
     figures: bool = True,
     root: str | Path | None = None,
     real_fk: bool = False,

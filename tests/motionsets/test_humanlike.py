@@ -103,7 +103,14 @@ def write_synthetic(root, name, transform=lambda ch: ch):
         for c in ("time_s", *cv.ANGLE_CHANNELS, "fingertip_pos_m", "phase", "target_id")
     ]
     return motionsets.write_dataset(
-        name, "1.0.0", eps, channels, make_provenance("test"), root=root, card=False
+        name,
+        "1.0.0",
+        eps,
+        channels,
+        make_provenance("test"),
+        root=root,
+        card=False,
+        variation={"layout": "ue-adl"},
     )
 
 
@@ -184,3 +191,18 @@ def test_command_writes_the_report(datasets, tmp_path, capsys):
     assert rc == 0
     assert "reach_forward  elbow_flexion_deg" in capsys.readouterr().out
     assert (tmp_path / "cli" / "humanlike.json").is_file()
+
+
+def test_targets_of_other_layouts_are_not_taken_for_ue_adl_tasks(datasets, tmp_path):
+    root, real = datasets
+    syn = write_synthetic(root, "syn-good")
+    import shutil
+
+    other = root / "circle8-like" / "1.0.0"
+    shutil.copytree(syn, other)
+    manifest = json.loads((other / "manifest.json").read_text())
+    manifest["variation"] = {"layout": "circle8"}
+    (other / "manifest.json").write_text(json.dumps(manifest))
+    ds = motionsets.open_dataset(other, verify=False)
+    assert hl.movements(ds, real_tasks=set(TASKS)) == []
+    assert len(hl.movements(ds, real_tasks=set(TASKS), task_map={1: "reach_forward"})) == 3
