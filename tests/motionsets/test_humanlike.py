@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import shutil
 
 import numpy as np
 import pytest
@@ -194,10 +195,8 @@ def test_command_writes_the_report(datasets, tmp_path, capsys):
 
 
 def test_targets_of_other_layouts_are_not_taken_for_ue_adl_tasks(datasets, tmp_path):
-    root, real = datasets
+    root, _ = datasets
     syn = write_synthetic(root, "syn-good")
-    import shutil
-
     other = root / "circle8-like" / "1.0.0"
     shutil.copytree(syn, other)
     manifest = json.loads((other / "manifest.json").read_text())
