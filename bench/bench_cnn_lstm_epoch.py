@@ -72,7 +72,7 @@ def main() -> None:
     t_naive = naive_epoch(win.subset(np.arange(len(win)) < nn)) * a.windows / nn
     t_fast, info = bench_epoch(win, a.threads)
     print(f"windows {a.windows} x 50 steps; cpu bf16 {_bf16_available()}; default threads {default_threads}")
-    print(f"naive epoch     : {t_naive:6.1f} s{' (scaled from %d windows)' % nn if nn != a.windows else ''}")
+    print(f"naive epoch     : {t_naive:6.1f} s{f' (scaled from {nn} windows)' if nn != a.windows else ''}")
     print(f"benchmark epoch : {t_fast:6.1f} s  (fit incl. one validation pass; {info})")
     print(f"ratio naive / benchmark = {t_naive / t_fast:.2f}x; target < 15 s: {'met' if t_fast < 15 else 'NOT met'}")
 

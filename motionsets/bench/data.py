@@ -97,7 +97,7 @@ def make_twins(real_dir: Path, timeout_s: float = 1800) -> str:
     """Run the generator's twin command; returns a message (what happened)."""
     cmd = [sys.executable, *TWINS_COMMAND, str(real_dir)]
     try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s)
+        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout_s, check=False)
     except subprocess.TimeoutExpired:
         return f"`{' '.join(cmd[1:])}` timed out after {timeout_s:.0f} s"
     if p.returncode != 0:

@@ -38,13 +38,14 @@ RESULT_TEMPLATE = "{scenario}__{model}__{reference}.json"
 
 #: Model settings of the full leaderboard (sized for the 30-minute budget on 2 cores).
 FULL_SETTINGS: dict[str, dict[str, Any]] = {
-    "cnn_lstm": {"epochs": 20, "patience": 4, "batch_size": 64, "train_stride": 25, "time_budget_s": 60},
-    "mlp": {"epochs": 150, "patience": 10},
+    "cnn_lstm": {"epochs": 20, "patience": 4, "batch_size": 32, "lr": 3e-3, "max_train_windows": 400},
+    "mlp": {"epochs": 60, "patience": 6},
+    "rbf": {"kmeans_iters": 10},
 }
 #: Model settings of ``--quick`` (minutes, for CI): a small CNN-LSTM.
 QUICK_SETTINGS: dict[str, dict[str, Any]] = {
-    "cnn_lstm": {"hidden": 32, "conv_channels": 16, "epochs": 4, "patience": 2, "batch_size": 64,
-                 "train_stride": 25},
+    "cnn_lstm": {"hidden": 32, "conv_channels": 16, "epochs": 4, "patience": 2, "batch_size": 32, "lr": 3e-3,
+                 "max_train_windows": 200},
     "mlp": {"hidden": 32, "epochs": 20, "patience": 5},
     "rbf": {"n_centres": 16, "kmeans_iters": 5},
 }

@@ -29,10 +29,10 @@ import numpy as np
 from motionsets.bench.windows import Windows
 
 __all__ = [
-    "MODELS",
-    "BenchModel",
     "CNNLSTM",
     "MLP",
+    "MODELS",
+    "BenchModel",
     "MeanPosture",
     "ModelError",
     "RBFNetwork",
@@ -178,11 +178,26 @@ def _ridge_solve(F: np.ndarray, Y: np.ndarray, alpha: float) -> np.ndarray:
     return np.linalg.solve(A, F.T @ Y)
 
 
+def _fit_per_output(F, Fv, Y, Yv, alphas) -> tuple[list[float], np.ndarray, float]:
+    """Ridge weights with the penalty chosen on the validation windows separately for each output joint
+    (forearm pronation, barely predictable, wants far more shrinkage than elbow flexion)."""
+    Y, Yv = np.asarray(Y, dtype=np.float64), np.asarray(Yv, dtype=np.float64)
+    W = np.zeros((F.shape[1], Y.shape[1]))
+    chosen, errs = [], []
+    sols = {a: _ridge_solve(F, Y, a) for a in alphas}
+    for j in range(Y.shape[1]):
+        err, a = min((float(np.mean((Fv @ sols[a][:, j] - Yv[:, j]) ** 2)), a) for a in alphas)
+        W[:, j] = sols[a][:, j]
+        chosen.append(float(a))
+        errs.append(err)
+    return chosen, W, float(np.mean(errs))
+
+
 @register_model("ridge")
 class Ridge(BenchModel):
     """Ridge regression on :func:`window_features` (standardised); alpha picked on the validation windows."""
 
-    defaults: ClassVar[dict[str, Any]] = {"alphas": (0.01, 0.1, 1.0, 10.0, 100.0, 1000.0)}
+    defaults: ClassVar[dict[str, Any]] = {"alphas": (0.01, 0.1, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5)}
 
     def _design(self, X: np.ndarray) -> np.ndarray:
         F = self.fs_(window_features(X))
@@ -192,15 +207,8 @@ class Ridge(BenchModel):
         self.check_fit_input(train, val)
         self.fs_ = _Standardizer(window_features(train.X))
         F, Fv = self._design(train.X), self._design(val.X)
-        Y, Yv = train.y_last.astype(np.float64), val.y_last.astype(np.float64)
-        best = None
-        for a in self.settings["alphas"]:
-            W = _ridge_solve(F, Y, a)
-            err = float(np.mean((Fv @ W - Yv) ** 2))
-            if best is None or err < best[0]:
-                best = (err, a, W)
-        _, self.alpha_, self.W_ = best
-        return {"alpha": self.alpha_, "val_mse": best[0]}
+        self.alpha_, self.W_, val_mse = _fit_per_output(F, Fv, train.y_last, val.y_last, self.settings["alphas"])
+        return {"alpha": self.alpha_, "val_mse": val_mse}
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         return self._design(X) @ self.W_
@@ -212,7 +220,7 @@ class RBFNetwork(BenchModel):
     the median distance between centres, linear (ridge) read-out with alpha picked on validation."""
 
     defaults: ClassVar[dict[str, Any]] = {"n_centres": 64, "kmeans_iters": 25,
-                                          "alphas": (1e-3, 1e-2, 0.1, 1.0, 10.0)}
+                                          "alphas": (1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1e3)}
 
     def _hidden(self, X: np.ndarray) -> np.ndarray:
         F = self.fs_(window_features(X))
@@ -227,25 +235,19 @@ class RBFNetwork(BenchModel):
         self.fs_ = _Standardizer(F0)
         F = self.fs_(F0)
         k = min(self.settings["n_centres"], len(F))
-        C = F[rng.choice(len(F), k, replace=False)].copy()
+        Fk = F[rng.choice(len(F), min(len(F), 3000), replace=False)]  # k-means on a subsample (speed)
+        C = Fk[rng.choice(len(Fk), k, replace=False)].copy()
         for _ in range(self.settings["kmeans_iters"]):
-            lab = ((F[:, None, :] - C[None]) ** 2).sum(-1).argmin(1)
+            lab = ((Fk[:, None, :] - C[None]) ** 2).sum(-1).argmin(1)
             for j in range(k):
                 if (lab == j).any():
-                    C[j] = F[lab == j].mean(0)
+                    C[j] = Fk[lab == j].mean(0)
         self.centres_ = C
         dc = np.sqrt(((C[:, None] - C[None]) ** 2).sum(-1))
         self.width_ = float(np.median(dc[np.triu_indices(k, 1)])) if k > 1 else 1.0
         H, Hv = self._hidden(train.X), self._hidden(val.X)
-        Y, Yv = train.y_last.astype(np.float64), val.y_last.astype(np.float64)
-        best = None
-        for a in self.settings["alphas"]:
-            W = _ridge_solve(H, Y, a)
-            err = float(np.mean((Hv @ W - Yv) ** 2))
-            if best is None or err < best[0]:
-                best = (err, a, W)
-        _, self.alpha_, self.W_ = best
-        return {"alpha": self.alpha_, "val_mse": best[0], "n_centres": k}
+        self.alpha_, self.W_, val_mse = _fit_per_output(H, Hv, train.y_last, val.y_last, self.settings["alphas"])
+        return {"alpha": self.alpha_, "val_mse": val_mse, "n_centres": k}
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         return self._hidden(X) @ self.W_
@@ -352,7 +354,7 @@ class _TorchModel(BenchModel):
         if best_state is not None:
             self.net_.load_state_dict(best_state)
         self.net_.eval()
-        return {"epochs": len(history), "best_epoch": int(np.argmin(history)) + 1,
+        return {"epochs": len(history), "best_epoch": int(np.argmin(history)) + 1, "train_windows": int(n),
                 "val_mse_norm": float(best), "fit_s": time.perf_counter() - t0, "bf16": bf16}
 
     def _predict_norm(self, Xn, batch: int = 2048):
@@ -429,14 +431,16 @@ class CNNLSTM(_TorchModel):
     Trained sequence-to-sequence: the loss is the MSE at every step of a window (the network is causal, so
     each step is a prediction from the samples up to it), which gives each window W targets instead of one;
     the training windows are thinned to one every ``train_stride`` samples (overlapping windows repeat the same
-    targets). ``predict`` returns the output at each window's last step, which is also what the streaming
+    targets); by default the stride is the smallest that keeps at most ``max_train_windows`` windows per epoch,
+    capped at the window length so that every sample is still a target. ``predict`` returns the output at each window's last step, which is also what the streaming
     form (:mod:`motionsets.bench.streaming`) gives after reading the window's samples one at a time.
     Inputs and outputs are standardised per channel with training statistics; bfloat16 autocast is used on
     CPUs with AMX/AVX512-BF16 (weights and optimiser stay float32).
     """
 
     defaults: ClassVar[dict[str, Any]] = {**_TorchModel.defaults, "conv_channels": 64, "kernel": 5,
-                                          "hidden": 256, "layers": 2, "train_stride": 10}
+                                          "hidden": 256, "layers": 2, "train_stride": None,
+                                          "max_train_windows": 400}
 
     def _build(self, n_in: int, n_out: int):
         s = self.settings
@@ -444,7 +448,12 @@ class CNNLSTM(_TorchModel):
                               int(s["layers"]))
 
     def _train_arrays(self, train: Windows):
-        stride = int(self.settings["train_stride"])
+        stride = self.settings["train_stride"]
+        if stride is None:  # the smallest stride that keeps at most max_train_windows, at most the window
+            per = max(1, int(np.ceil(len(train) / int(self.settings["max_train_windows"]))))
+            stride = min(per, train.X.shape[1])
+        stride = int(stride)
+        self.train_stride_ = stride
         # keep windows ending every `stride` samples of each episode, counted from its end
         last = np.zeros(len(train), dtype=bool)
         for e in np.unique(train.episode):

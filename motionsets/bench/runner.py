@@ -125,6 +125,8 @@ def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows
             except Exception as err:
                 raise type(err)(f"{scenario}/{model}/{reference}, fold {fw.fold.key}, seed {seed}: {err}") from err
             fit_info[f"{fw.fold.key}/{seed}"] = {k: v for k, v in info.items() if isinstance(v, (int, float, bool))}
+            if "epochs" in info:
+                log(f"    fold {fw.fold.key} seed {seed}: {info['epochs']} epochs, {info.get('fit_s', 0):.0f} s")
             subj_of_window = np.array([fw.test.subjects[e] or "synthetic" for e in fw.test.episode])
             subjects = sorted(set(subj_of_window))
             scores = {}

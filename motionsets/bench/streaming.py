@@ -88,7 +88,7 @@ def streaming_module(model: CNNLSTM, window: int):
                 self.c[k] = c
                 self.h[k] = h
                 z = h
-                k += 1
+                k += 1  # noqa: SIM113 - TorchScript cannot enumerate a zip of lists
             return z
 
         def forward(self, sample: torch.Tensor) -> torch.Tensor:

@@ -92,7 +92,7 @@ def test_cli_quick_smoke(ue_adl_like, tmp_path):
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     p = subprocess.run([sys.executable, "-m", "motionsets.bench.leaderboard", "--quick", "--real-dir",
                         str(ue_adl_like), "--out", str(out), "--models", "mean_posture", "ridge",
-                        "--scenarios", "human-avg"], capture_output=True, text=True, env=env, timeout=300)
+                        "--scenarios", "human-avg"], capture_output=True, text=True, env=env, timeout=300, check=False)
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout.splitlines()[0])["config"]["quick"] is True
     assert len(list((out / "results").glob("*.json"))) == 4
