@@ -219,7 +219,11 @@ class ReachingEnv(gym.Env):
     def _initial_posture(self, start: np.ndarray) -> np.ndarray:
         key = tuple(np.round(start, 4))
         if key not in self._ik_cache:
-            q, _ = solve_ik(self.model, start, q_init=self.start_posture_rad)
+            if self.start_posture_rad is None:
+                q, _ = solve_ik(self.model, start)
+            else:
+                # keep the given posture (refined on position only, no palm-down pull) so the start stays human
+                q, _ = solve_ik(self.model, start, q_init=self.start_posture_rad, palm_weight=0.0)
             self._ik_cache[key] = q
         return self._ik_cache[key]
 
