@@ -73,6 +73,8 @@ class BenchModel:
 
     name: ClassVar[str] = "base"
     defaults: ClassVar[dict[str, Any]] = {}
+    #: True when the fit does not depend on the seed: the benchmark fits it once and reports it for every seed.
+    deterministic: ClassVar[bool] = False
 
     def __init__(self, seed: int = 0, **settings: Any):
         unknown = set(settings) - set(self.defaults)
@@ -163,6 +165,8 @@ class _Standardizer:
 class MeanPosture(BenchModel):
     """Predicts the mean elbow posture of the training windows, whatever the shoulder does (sanity floor)."""
 
+    deterministic: ClassVar[bool] = True
+
     def fit(self, train: Windows, val: Windows) -> dict[str, Any]:
         self.check_fit_input(train, val)
         self.mean_ = train.y_last.astype(np.float64).mean(axis=0)
@@ -198,6 +202,7 @@ class Ridge(BenchModel):
     """Ridge regression on :func:`window_features` (standardised); alpha picked on the validation windows."""
 
     defaults: ClassVar[dict[str, Any]] = {"alphas": (0.01, 0.1, 1.0, 10.0, 100.0, 1e3, 1e4, 1e5)}
+    deterministic: ClassVar[bool] = True
 
     def _design(self, X: np.ndarray) -> np.ndarray:
         F = self.fs_(window_features(X))

@@ -116,12 +116,18 @@ def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows
     ends: list = []
     fit_info = {}
     cross_subject = scenario in ("human-sparse", "hybrid")
+    once: dict[str, tuple] = {}  # deterministic models: fold key -> (info, predictions) of the first seed
     for seed in seeds:
         for fw in fold_ws:
             m = get_model(model, seed=seed, **settings)
             try:
-                info = m.fit(fw.train, fw.val)
-                y = m.predict_windows(fw.test)
+                if m.deterministic and fw.fold.key in once:
+                    info, y = once[fw.fold.key]
+                else:
+                    info = m.fit(fw.train, fw.val)
+                    y = m.predict_windows(fw.test)
+                    if m.deterministic:
+                        once[fw.fold.key] = (info, y)
             except Exception as err:
                 raise type(err)(f"{scenario}/{model}/{reference}, fold {fw.fold.key}, seed {seed}: {err}") from err
             fit_info[f"{fw.fold.key}/{seed}"] = {k: v for k, v in info.items() if isinstance(v, (int, float, bool))}
