@@ -5,7 +5,8 @@ several centre-out-centre movements), frames are grouped by that channel's value
 Otherwise, when every episode's metadata names a ``target_id``, episodes are grouped by it. Otherwise
 (real data) episodes are grouped by ``task``; a second table groups them by ``subject`` when they have one.
 
-Per group: number of episodes touching it, movements (contiguous runs of frames of the group), frames, duration
+Per group: number of episodes touching it, movements (contiguous runs of frames of the group; for the whole
+dataset of target-grouped data, the runs to a target, not the pauses between them), frames, duration
 (frames x the sampling interval, s), mean/min/max of each joint angle (deg), and the fingertip tracking error
 ``|fingertip_pos_m - point_pos_m|`` (mean and max, cm) when both position channels exist.
 """
