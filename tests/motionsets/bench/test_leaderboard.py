@@ -96,3 +96,20 @@ def test_cli_quick_smoke(ue_adl_like, tmp_path):
     assert p.returncode == 0, p.stderr
     assert json.loads(p.stdout.splitlines()[0])["config"]["quick"] is True
     assert len(list((out / "results").glob("*.json"))) == 4
+
+
+def _real_dir():
+    p = Path(os.environ.get("MOTIONSETS_UE_ADL_DIR") or REPO.parent / "shared" / "realdata" / "ue_adl")
+    return p if (p / "ADLinfo.xlsx").is_file() else None
+
+
+@pytest.mark.slow
+@pytest.mark.skipif(_real_dir() is None, reason="UE_ADLdatabase not present (set MOTIONSETS_UE_ADL_DIR)")
+def test_quick_leaderboard_on_the_real_database(tmp_path):
+    cfg = LeaderboardConfig(real_dir=str(_real_dir()), out=str(tmp_path / "lb"), quick=True,
+                            models=["mean_posture", "ridge"], scenarios=["human-avg"], references=["onset"])
+    res = run(cfg, log=_quiet)
+    ridge = res["results"]["human-avg__ridge__onset"].metrics
+    # --quick keeps 3 subjects (2 train each): RMSEs are not meaningful, the shape of the elbow flexion is
+    assert ridge["elbow_flexion_r"] > 0.8
+    assert res["results"]["human-avg__ridge__onset"].test_subjects == ["ADL001", "ADL002", "ADL003"]
