@@ -19,12 +19,12 @@ import numpy as np
 import torch
 
 from generators.arm import build_model
+from generators.envs.reaching_v0 import OBSERVATION_SIZE
+from generators.layouts import resolve_layout
 from generators.policy_io import load_policy
 from generators.reaching import ReachingConfig, make_envs, split_movements
 from generators.rollout import rollout
 from generators.train import BUNDLED_POLICY
-from generators.envs.reaching_v0 import OBSERVATION_SIZE
-from generators.layouts import resolve_layout
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.provenance import make_provenance
 from motionsets.store import write_dataset

@@ -47,7 +47,7 @@ def load_policy(policy_path: Path, expected_observation_size: int):
             )
     try:
         model = SAC.load(policy_path, device="cpu")
-    except Exception as error:  # SB3 raises many kinds for a damaged zip; all mean the same to a user
+    except Exception as error:  # noqa: BLE001 (SB3 raises many kinds for a damaged zip; all mean the same here)
         raise PolicyError(f"policy file {policy_path} could not be loaded: {type(error).__name__}: {error}") from None
     size = model.observation_space.shape
     if size != (expected_observation_size,):

@@ -24,9 +24,9 @@ from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.layouts import LayoutError, resolve_layout
 from generators.policy_io import PolicyError, load_policy
 from generators.rollout import EpisodeRecord, rollout, tracking_summary
-from generators.trajectory import UnreachableLayoutError, check_reachable, reachable_desk_heights
 from generators.train import BUNDLED_POLICY
 from generators.train import run as train_policy
+from generators.trajectory import UnreachableLayoutError, check_reachable, reachable_desk_heights
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.episode import Episode
 from motionsets.provenance import make_provenance

@@ -95,7 +95,7 @@ class Schedule:
 
     def ahead(self, step: int, seconds: float) -> np.ndarray:
         """The point's position ``seconds`` after ``step`` (held at the last sample at the end)."""
-        return self.point_pos_m[min(step + int(round(seconds / self.dt)), len(self) - 1)]
+        return self.point_pos_m[min(step + round(seconds / self.dt), len(self) - 1)]
 
 
 def build_schedule(
@@ -116,10 +116,10 @@ def build_schedule(
         raise ValueError(f"unknown target ids {unknown}; layout {layout.name!r} has {sorted(targets)}")
 
     profile = minimum_jerk_fraction if timing.profile == "minimum_jerk" else (lambda s: np.clip(s, 0.0, 1.0))
-    n_pause = int(round(timing.pause_s / dt))
-    n_out = int(round(timing.out_s / dt))
-    n_hold = int(round(timing.hold_s / dt))
-    n_back = int(round(timing.back_s / dt))
+    n_pause = round(timing.pause_s / dt)
+    n_out = round(timing.out_s / dt)
+    n_hold = round(timing.hold_s / dt)
+    n_back = round(timing.back_s / dt)
 
     positions, target_ids, phases, movements = [], [], [], []
     for movement, target_id in enumerate(order):

@@ -23,22 +23,22 @@ from pathlib import Path
 
 import numpy as np
 
+import motionsets
 from generators.arm import JOINT_NAMES
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.policy_io import load_policy
 from generators.rollout import EpisodeRecord, rollout
 from generators.train import BUNDLED_POLICY
 from generators.trajectory import PHASE_OUT
-import motionsets
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.episode import Episode
+from motionsets.paths import ue_adl_dir
 from motionsets.provenance import make_provenance
 from motionsets.real.protocol import targets_for_subject
 from motionsets.real.ue_adl import DATASET_ID as REAL_ID
 from motionsets.real.ue_adl import SubjectInfo, UEADLConfig, read_subjects
 from motionsets.real.ue_adl import run as publish_real
 from motionsets.store import DatasetExistsError, DatasetNotFoundError, write_dataset
-from motionsets.paths import ue_adl_dir
 from schemas import EpisodeMeta
 from schemas.layout import ArmGeometry, Target, TargetLayout, Timing
 

@@ -92,7 +92,7 @@ class ReachingEnv(gym.Env):
     v0: first version.
     """
 
-    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}  # noqa: RUF012 (gymnasium convention)
 
     def __init__(
         self,

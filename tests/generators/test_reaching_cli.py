@@ -100,5 +100,5 @@ def test_existing_version_is_refused(built, capsys):
 
 
 def test_module_entry_point_help():
-    done = subprocess.run([sys.executable, "-m", "generators.reaching", "--help"], capture_output=True, text=True)
+    done = subprocess.run([sys.executable, "-m", "generators.reaching", "--help"], capture_output=True, text=True, check=False)
     assert done.returncode == 0 and "--height" in done.stdout

@@ -24,7 +24,7 @@ def test_tiny_training_run_writes_a_loadable_policy_with_provenance(tmp_path):
     assert provenance.package_versions["stable-baselines3"]
     assert len(provenance.learning_curve) >= 2
     assert (tmp_path / "learning_curve.csv").read_text().startswith("steps,")
-    policy, prov = load_policy(policy_path, OBSERVATION_SIZE)
+    _, prov = load_policy(policy_path, OBSERVATION_SIZE)
     assert prov["policy_sha256"] == provenance.policy_sha256
 
 

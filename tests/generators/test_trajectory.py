@@ -17,7 +17,7 @@ from generators.trajectory import (
     minimum_jerk_fraction,
     reachable_desk_heights,
 )
-from schemas.layout import ArmGeometry, TargetLayout, Timing
+from schemas.layout import ArmGeometry, Timing
 
 
 def test_circle8_geometry_and_numbering():

@@ -5,7 +5,7 @@ import pytest
 
 import motionsets
 from generators.twins import main, subject_layout, twin_id
-from motionsets.paths import ue_adl_dir
+from motionsets.paths import RealDataNotFoundError, ue_adl_dir
 from motionsets.real.ue_adl import read_subjects
 
 
@@ -13,7 +13,7 @@ from motionsets.real.ue_adl import read_subjects
 def real_dir():
     try:
         return ue_adl_dir()
-    except Exception as error:  # absent on a machine without the database
+    except RealDataNotFoundError as error:  # absent on a machine without the database
         pytest.skip(f"UE_ADL data not available: {error}")
 
 
