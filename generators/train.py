@@ -25,6 +25,7 @@ import numpy as np
 import torch
 from stable_baselines3 import SAC
 from stable_baselines3.common.callbacks import BaseCallback
+from stable_baselines3.common.utils import FloatSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from generators.envs.reaching_v0 import ReachingEnv
@@ -85,6 +86,9 @@ class TrackingLog(BaseCallback):
         self.curve: list[dict[str, float]] = []
         self.csv_path = out_dir / "learning_curve.csv"
         self.eval_seconds = 0.0
+        self.best_error_cm = float("inf")
+        self.best_steps = 0
+        self.best_path = out_dir / "checkpoints" / "best.zip"
 
     def _on_training_start(self) -> None:
         self.next_eval = self.num_timesteps + self.config.eval_every_steps
@@ -111,6 +115,12 @@ class TrackingLog(BaseCallback):
             "mean_palm_err_deg": round(summary["mean_palm_err_deg"], 3),
         }
         self.curve.append(row)
+        if row["mean_error_cm"] < self.best_error_cm:
+            # model selection on this evaluation (circle8 at 0.9 m): SAC's policy wanders between updates, and
+            # the best evaluated policy is the one worth shipping; final_evaluation reports the other heights
+            self.best_error_cm, self.best_steps = row["mean_error_cm"], int(self.num_timesteps)
+            self.best_path.parent.mkdir(parents=True, exist_ok=True)
+            self.model.save(self.best_path)
         new = not self.csv_path.exists()
         with self.csv_path.open("a", newline="") as handle:
             writer = csv.DictWriter(handle, fieldnames=list(row))
@@ -204,6 +214,9 @@ def run(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: 
     if resume and checkpoint.exists():
         model = SAC.load(checkpoint, env=env, device="cpu")
         model.load_replay_buffer(out_dir / "checkpoints" / "replay_buffer.pkl")
+        # a resumed run may lower the learning rate (fine-tuning for precision)
+        model.learning_rate = config.learning_rate
+        model.lr_schedule = FloatSchedule(config.learning_rate)
         log.info("resumed from %s at %d steps", checkpoint, model.num_timesteps)
     else:
         if resume:
@@ -212,13 +225,22 @@ def run(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: 
         model = build_model(config, env)
     start = time.perf_counter()
     callback = TrackingLog(config, out_dir, start)
+    if resume and callback.csv_path.exists():  # keep the whole learning curve in the provenance
+        with callback.csv_path.open() as handle:
+            callback.curve = [{k: float(v) for k, v in row.items()} for row in csv.DictReader(handle)]
     remaining = max(config.total_steps - model.num_timesteps, 0)
     model.learn(remaining, callback=callback, progress_bar=progress_bar, reset_num_timesteps=not resume)
     wall = time.perf_counter() - start - callback.eval_seconds
     save_checkpoint(model, out_dir)
     policy_path = out_dir / "policy.zip"
+    final_error = callback.evaluate()["mean_error_cm"]
+    if callback.best_path.exists() and callback.best_error_cm < final_error:
+        log.info("shipping the best evaluated policy (%d steps, %.3f cm), not the last (%.3f cm)",
+                 callback.best_steps, callback.best_error_cm, final_error)
+        model = SAC.load(callback.best_path, device="cpu")
     model.save(policy_path)
     evaluation = final_evaluation(model, config)
+    evaluation["selected_at_steps"] = float(model.num_timesteps)
     log.info("final evaluation: %s", evaluation)
     write_policy_provenance(policy_path, config, int(model.num_timesteps), wall, evaluation, callback.curve,
                             command or " ".join(["python -m generators.train", *sys.argv[1:]]))
