@@ -127,7 +127,9 @@ def render_figures(
         n_panels = len(channels) + (1 if with_paths else 0)
         ncols = min(n_panels, 4)
         nrows = int(np.ceil(n_panels / ncols))
-        fig = Figure(figsize=(3.4 * ncols, 2.8 * nrows + 0.6), dpi=100, layout="constrained")
+        # fixed margins, not layout="constrained": the constraint solver took 40% of a card's render time
+        fig = Figure(figsize=(3.4 * ncols, 2.8 * nrows + 0.6), dpi=100)
+        fig.subplots_adjust(left=0.06, right=0.985, bottom=0.09, top=0.9, wspace=0.32, hspace=0.5)
         FigureCanvasAgg(fig)
         axes = fig.subplots(nrows, ncols, squeeze=False).ravel()
         for ax, ch in zip(axes, channels, strict=False):
@@ -188,7 +190,7 @@ def render_figures(
             ax.set_aspect("equal", adjustable="datalim")
             ax.tick_params(labelsize=8)
             ax.grid(True, alpha=0.3)
-            ax.legend(fontsize=7, loc="best")
+            ax.legend(fontsize=7, loc="upper right")  # "best" searches every point of every line: slow
             used += 1
         for ax in axes[used:]:
             ax.set_axis_off()
