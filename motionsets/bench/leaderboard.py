@@ -23,6 +23,7 @@ from typing import Any
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+import motionsets.bench.ensemble  # noqa: F401 - registers the "ensemble" model
 from motionsets.bench.models import MODELS
 from motionsets.bench.scenarios import SCENARIOS, ScenarioError, ScenarioUnavailable, folds
 from motionsets.bench.windows import REFERENCES
@@ -61,7 +62,8 @@ class LeaderboardConfig(BaseModel):
     out: str = Field(default="leaderboard", description="output folder (results/, figures/, README.md)")
     quick: bool = Field(default=False, description="small version for CI: 1 seed, 3 subjects, small models")
     scenarios: list[str] = Field(default_factory=lambda: list(SCENARIOS), description="scenarios to run")
-    models: list[str] = Field(default_factory=lambda: ["mean_posture", "ridge", "mlp", "rbf", "cnn_lstm"],
+    models: list[str] = Field(default_factory=lambda: ["mean_posture", "ridge", "mlp", "rbf", "cnn_lstm",
+                                                        "ensemble"],
                               description="registered models to run")
     references: list[str] = Field(default_factory=lambda: list(REFERENCES), description="angle references")
     seeds: list[int] = Field(default_factory=lambda: [0, 1, 2], description="seeds (3 for the leaderboard)")
@@ -105,7 +107,24 @@ class LeaderboardConfig(BaseModel):
         base = (QUICK_SETTINGS if self.quick else FULL_SETTINGS).get(model, {})
         if model in ("cnn_lstm", "mlp"):
             base = {**base, "threads": self.threads}
+        if model == "ensemble":
+            members = base.get("members", MODELS["ensemble"].defaults["members"])
+            base = {**base, "members": list(members),
+                    "member_settings": {m: self.settings(m) for m in members}}
         return dict(base)
+
+
+def _plugin_source_sha256(model: str) -> str | None:
+    """sha256 of the source file of a model registered outside ``motionsets.bench.models`` (else None: that
+    file is part of the benchmark code every record's hash already covers)."""
+    import hashlib
+    import inspect
+
+    cls = MODELS[model]
+    if cls.__module__ == "motionsets.bench.models":
+        return None
+    path = inspect.getsourcefile(cls)
+    return hashlib.sha256(Path(path).read_bytes()).hexdigest() if path else None
 
 
 def result_path(out: Path, scenario: str, model: str, reference: str) -> Path:
@@ -126,8 +145,10 @@ def _atomic_npz(path: Path, arrays: dict[str, np.ndarray]) -> None:
     os.replace(tmp, path)
 
 
-def _cached(path: Path, npz: Path, digest: str) -> BenchmarkResult | None:
-    if not (path.is_file() and npz.is_file()):
+def _cached(path: Path, digest: str) -> BenchmarkResult | None:
+    """The record at ``path`` when its inputs are unchanged. The predictions in ``cache/`` (not committed:
+    several MB) only feed the curve and polar figures; without them those figures are left out."""
+    if not path.is_file():
         return None
     try:
         rec = read_json_artifact(BenchmarkResult, path)
@@ -183,10 +204,13 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
                 job_cfg = {"scenario": scenario, "model": model, "reference": reference, "seeds": cfg.seeds,
                            "window": cfg.window, "settings": cfg.settings(model),
                            "folds": [f.key for f in fs], "quick": cfg.quick}
+                src = _plugin_source_sha256(model)
+                if src:  # a model registered outside the benchmark's own code: its source is an input too
+                    job_cfg["model_source_sha256"] = src
                 digest = input_hash(job_cfg, checks)
                 path = result_path(out, scenario, model, reference)
                 npz = out / CACHE_DIR / f"{name}.npz"
-                rec = None if cfg.force else _cached(path, npz, digest)
+                rec = None if cfg.force else _cached(path, digest)
                 if rec is not None:
                     results[name] = rec
                     log(f"reuse {name} (inputs unchanged)")

@@ -20,7 +20,7 @@ __all__ = ["render"]
 BEST_MODEL = "cnn_lstm"
 SCENARIO_ORDER = list(SCENARIOS)
 MODEL_LABEL = {"mean_posture": "mean posture", "ridge": "ridge", "mlp": "MLP", "rbf": "RBF network",
-               "cnn_lstm": "CNN-LSTM"}
+               "cnn_lstm": "CNN-LSTM", "ensemble": "ensemble (ridge+MLP+CNN-LSTM)"}
 SCEN_COLOR = {"human-avg": "#1f77b4", "drl": "#d62728", "human-sparse": "#7f7f7f", "hybrid": "#2ca02c",
               "hybrid-all": "#9467bd", "synthetic-circle8": "#ff7f0e"}
 

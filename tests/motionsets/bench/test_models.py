@@ -3,6 +3,7 @@
 import numpy as np
 import pytest
 
+import motionsets.bench.ensemble  # noqa: F401 - registers "ensemble"
 from motionsets.bench.models import MODELS, BenchModel, ModelError, get_model, register_model
 from motionsets.bench.windows import WindowsError, make_windows
 from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS
@@ -10,6 +11,7 @@ from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS
 FAST = {"cnn_lstm": {"hidden": 16, "conv_channels": 8, "epochs": 40, "threads": 1, "train_stride": 5,
                  "batch_size": 16, "lr": 3e-3},
         "mlp": {"hidden": 32, "epochs": 80, "threads": 1}, "rbf": {"n_centres": 16}}
+FAST["ensemble"] = {"member_settings": {k: FAST[k] for k in ("mlp", "cnn_lstm")}}
 
 
 def _split(eps):
