@@ -2,7 +2,14 @@
 
 import pytest
 
-from motionsets.bench.scenarios import BenchData, ScenarioError, ScenarioUnavailable, Segments, folds, reach_ends
+from motionsets.bench.scenarios import (
+    BenchData,
+    ScenarioError,
+    ScenarioUnavailable,
+    Segments,
+    folds,
+    reach_ends,
+)
 from schemas import DatasetRef
 
 SUBJECTS = ("S01", "S02", "S03")
