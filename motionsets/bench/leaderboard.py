@@ -72,6 +72,8 @@ class LeaderboardConfig(BaseModel):
     threads: int = Field(default=1, ge=1, description="torch threads")
     generate: bool = Field(default=False, description="make missing synthetic twins with the generator command")
     force: bool = Field(default=False, description="recompute results even when their inputs did not change")
+    render_only: bool = Field(default=False, description="train nothing: render README.md and the figures from "
+                              "the records already in results/")
 
     @field_validator("scenarios")
     @classmethod
@@ -184,7 +186,19 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
     results: dict[str, BenchmarkResult] = {}
     skipped: dict[str, str] = {}
     failed: dict[str, str] = {}
-    for scenario in cfg.scenarios:
+    if cfg.render_only:
+        for path in sorted((out / RESULTS_DIR).glob("*.json")):
+            rec = read_json_artifact(BenchmarkResult, path)
+            if rec.scenario in cfg.scenarios and rec.model in cfg.models:
+                results[path.stem] = rec
+        for scenario in cfg.scenarios:
+            try:
+                folds(scenario, data)
+            except ScenarioUnavailable as err:
+                skipped[scenario] = str(err)
+            except ScenarioError as err:
+                failed[scenario] = str(err)
+    for scenario in [] if cfg.render_only else cfg.scenarios:
         try:
             fs = folds(scenario, data)
         except ScenarioUnavailable as err:
@@ -253,6 +267,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--threads", type=int, default=1, help=f["threads"].description)
     p.add_argument("--generate", action="store_true", help=f["generate"].description)
     p.add_argument("--force", action="store_true", help=f["force"].description)
+    p.add_argument("--render-only", action="store_true", help=f["render_only"].description)
     args = {k: v for k, v in vars(p.parse_args(argv)).items() if v is not None}
     try:
         config = LeaderboardConfig(**args)

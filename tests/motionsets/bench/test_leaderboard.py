@@ -47,6 +47,10 @@ def test_quick_run_writes_valid_records_and_reuses_them(ue_adl_like, tmp_path):
     second = run(cfg, log=lines.append)
     assert sum(line.startswith("reuse ") for line in lines) == len(names)
     assert second["results"]["human-avg__cnn_lstm__onset"].created_utc == rec.created_utc
+    # --render-only trains nothing and renders from the records on disk
+    lines.clear()
+    third = run(cfg.model_copy(update={"render_only": True}), log=lines.append)
+    assert set(third["results"]) == names and not any(line.startswith("run ") for line in lines)
 
 
 def test_a_nan_model_fails_alone_and_finished_records_stay(ue_adl_like, tmp_path):
