@@ -1,6 +1,6 @@
 """Train a goal-conditioned reaching policy with stable-baselines3 SAC.
 
-    python -m generators.train --total-steps 300000 --out runs/sac-default
+    python -m generators.train --out runs/sac-v0 --bundle      # remakes the bundled policy
 
 Writes ``<out>/checkpoints/`` (policy + replay buffer, for ``--resume``), ``<out>/learning_curve.csv`` (tracking
 error of the deterministic policy on circle8 against steps and wall time), ``<out>/policy.zip`` and
@@ -94,6 +94,7 @@ class TrackingLog(BaseCallback):
         self.next_eval = self.num_timesteps + self.config.eval_every_steps
 
     def _on_step(self) -> bool:
+        self._apply_learning_rate()
         if self.num_timesteps >= self.next_eval:
             self.next_eval += self.config.eval_every_steps
             self.evaluate()
@@ -101,6 +102,13 @@ class TrackingLog(BaseCallback):
             self.next_checkpoint += self.config.checkpoint_every_steps
             save_checkpoint(self.model, self.out_dir)
         return True
+
+    def _apply_learning_rate(self) -> None:
+        rate = learning_rate_at(self.config, self.num_timesteps)
+        if rate != self.model.learning_rate:
+            log.info("steps %d: learning rate %g", self.num_timesteps, rate)
+            self.model.learning_rate = rate
+            self.model.lr_schedule = FloatSchedule(rate)
 
     def evaluate(self) -> dict[str, float]:
         t0 = time.perf_counter()
@@ -132,6 +140,15 @@ class TrackingLog(BaseCallback):
         log.info("steps %d  train %.0fs  tracking %.3f cm  palm %.1f deg", *[row[k] for k in
                  ("steps", "train_wall_s", "mean_error_cm", "mean_palm_err_deg")])
         return row
+
+
+def learning_rate_at(config: TrainConfig, steps: int) -> float:
+    """The piecewise-constant learning rate of ``config`` at ``steps``."""
+    rate = config.learning_rate
+    for start, value in sorted(config.learning_rate_steps):
+        if steps >= start:
+            rate = value
+    return rate
 
 
 def save_checkpoint(model: SAC, out_dir: Path) -> None:
@@ -214,9 +231,9 @@ def run(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: 
     if resume and checkpoint.exists():
         model = SAC.load(checkpoint, env=env, device="cpu")
         model.load_replay_buffer(out_dir / "checkpoints" / "replay_buffer.pkl")
-        # a resumed run may lower the learning rate (fine-tuning for precision)
-        model.learning_rate = config.learning_rate
-        model.lr_schedule = FloatSchedule(config.learning_rate)
+        # the schedule of this config from the checkpoint's step on (TrackingLog applies later changes)
+        model.learning_rate = learning_rate_at(config, model.num_timesteps)
+        model.lr_schedule = FloatSchedule(model.learning_rate)
         log.info("resumed from %s at %d steps", checkpoint, model.num_timesteps)
     else:
         if resume:
@@ -233,6 +250,7 @@ def run(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: 
     wall = time.perf_counter() - start - callback.eval_seconds
     save_checkpoint(model, out_dir)
     policy_path = out_dir / "policy.zip"
+    trained_steps = int(model.num_timesteps)
     final_error = callback.evaluate()["mean_error_cm"]
     if callback.best_path.exists() and callback.best_error_cm < final_error:
         log.info("shipping the best evaluated policy (%d steps, %.3f cm), not the last (%.3f cm)",
@@ -242,7 +260,7 @@ def run(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: 
     evaluation = final_evaluation(model, config)
     evaluation["selected_at_steps"] = float(model.num_timesteps)
     log.info("final evaluation: %s", evaluation)
-    write_policy_provenance(policy_path, config, int(model.num_timesteps), wall, evaluation, callback.curve,
+    write_policy_provenance(policy_path, config, trained_steps, wall, evaluation, callback.curve,
                             command or " ".join(["python -m generators.train", *sys.argv[1:]]))
     return policy_path
 

@@ -16,10 +16,14 @@ class TrainConfig(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     schema_version: str = POLICY_SCHEMA_VERSION
-    total_steps: int = Field(300_000, ge=1, description="environment steps, summed over the parallel envs")
+    total_steps: int = Field(500_000, ge=1, description="environment steps, summed over the parallel envs")
     seed: int = Field(0, description="seeds the envs, the networks and the replay sampling")
     n_envs: int = Field(4, ge=1, le=64, description="parallel envs (DummyVecEnv: one process, batched policy)")
-    learning_rate: float = Field(1e-3, gt=0)
+    learning_rate: float = Field(1e-3, gt=0, description="learning rate until the first learning_rate_steps entry")
+    learning_rate_steps: list[tuple[int, float]] = Field(
+        default_factory=lambda: [(225_000, 3e-4), (400_000, 1e-4)],
+        description="(from this step on, this learning rate): a fast start, then finer steps for millimetre precision",
+    )
     batch_size: int = Field(256, ge=8)
     buffer_size: int = Field(300_000, ge=1000)
     learning_starts: int = Field(2_000, ge=0)
@@ -39,7 +43,7 @@ class TrainConfig(BaseModel):
     variation: TaskVariation | None = Field(default_factory=TaskVariation)
     action_scale_rad: float = Field(0.05, gt=0, le=0.5)
     initial_noise_rad: float = Field(0.02, ge=0)
-    eval_every_steps: int = Field(10_000, ge=100, description="evaluate the deterministic policy on circle8")
+    eval_every_steps: int = Field(5_000, ge=100, description="evaluate the deterministic policy on circle8")
     checkpoint_every_steps: int = Field(25_000, ge=100)
 
 

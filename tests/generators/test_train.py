@@ -11,7 +11,7 @@ from schemas.policy import PolicyProvenance, TrainConfig
 
 
 def _tiny(**kw):
-    return TrainConfig(total_steps=400, n_envs=2, learning_starts=100, batch_size=32, buffer_size=5000,
+    return TrainConfig(total_steps=400, learning_rate_steps=[(300, 3e-4)], n_envs=2, learning_starts=100, batch_size=32, buffer_size=5000,
                        net_arch=[32, 32], eval_every_steps=200, checkpoint_every_steps=200, **kw)
 
 
@@ -38,3 +38,10 @@ def test_resume_continues_from_the_checkpoint(tmp_path):
 def test_cli_rejects_bad_config(tmp_path):
     with pytest.raises(Exception, match="total_steps"):
         main(["--total-steps", "0", "--out", str(tmp_path)])
+
+
+def test_learning_rate_schedule_is_piecewise_constant():
+    from generators.train import learning_rate_at
+
+    config = TrainConfig(learning_rate=1e-3, learning_rate_steps=[(100, 3e-4), (200, 1e-4)])
+    assert [learning_rate_at(config, s) for s in (0, 99, 100, 199, 200, 10**6)] == [1e-3, 1e-3, 3e-4, 3e-4, 1e-4, 1e-4]
