@@ -54,23 +54,31 @@ def _atomic_fig(fig, path: Path) -> None:
     os.replace(tmp, path)
 
 
-def _fig_per_subject(by, ref: str, path: Path) -> bool:
+def _fig_per_subject(by, ref: str, marked: dict[str, str], path: Path) -> bool:
     import matplotlib.pyplot as plt
 
-    scen = [s for s in ("human-avg", "drl", "hybrid-all") if (s, BEST_MODEL, ref) in by]
-    if not scen:
+    bars = [(s, BEST_MODEL) for s in ("human-avg", "drl", "hybrid-all") if (s, BEST_MODEL, ref) in by]
+    bars += [("human-avg", m) for m in ("ridge", "ensemble") if ("human-avg", m, ref) in by]
+    if not bars:
         return False
-    subjects = sorted(_per_key(by[(scen[0], BEST_MODEL, ref)].metrics, "elbow_rmse_deg"))
-    fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(subjects) + 2), 3.8))
-    w = 0.8 / len(scen)
-    for i, s in enumerate(scen):
-        per = _per_key(by[(s, BEST_MODEL, ref)].metrics, "elbow_rmse_deg")
-        x = np.arange(len(subjects)) + (i - (len(scen) - 1) / 2) * w
-        ax.bar(x, [per.get(k, np.nan) for k in subjects], w, label=s, color=SCEN_COLOR.get(s))
-    ax.set_xticks(np.arange(len(subjects)), subjects, rotation=45, ha="right")
+    subjects = sorted(_per_key(by[(bars[0][0], bars[0][1], ref)].metrics, "elbow_rmse_deg"))
+    fig, ax = plt.subplots(figsize=(max(7, 0.95 * len(subjects) + 2), 4.0))
+    w = 0.8 / len(bars)
+    colors = {("human-avg", "ridge"): "#bbbbbb", ("human-avg", "ensemble"): "#17becf"}
+    for i, (s, m) in enumerate(bars):
+        rec = by[(s, m, ref)].metrics
+        per = _per_key(rec, "elbow_rmse_deg")
+        x = np.arange(len(subjects)) + (i - (len(bars) - 1) / 2) * w
+        ax.bar(x, [per.get(k, np.nan) for k in subjects], w, color=colors.get((s, m), SCEN_COLOR.get(s)),
+               label=f"{s}, {MODEL_LABEL.get(m, m)} (mean {rec['elbow_rmse_deg']:.2f})")
+    ax.set_xticks(np.arange(len(subjects)), [k + (" †" if k in marked else "") for k in subjects], rotation=45,
+                  ha="right")
     ax.set_ylabel("elbow RMSE (deg, mean of 2 joints)")
-    ax.set_title(f"CNN-LSTM per test subject ({ref} angles) — cf. study Fig. 8")
-    ax.legend(frameon=False, ncol=len(scen))
+    title = f"Per test subject, leave one subject out ({ref} angles) — cf. study Fig. 8"
+    if marked:
+        title += "\n† sign-corrected by the importer"
+    ax.set_title(title, fontsize=10)
+    ax.legend(frameon=False, fontsize=8, loc="upper right")
     ax.grid(axis="y", alpha=0.3)
     _atomic_fig(fig, path)
     plt.close(fig)
@@ -135,6 +143,7 @@ def _fig_curves(out: Path, by, ref: str, path: Path) -> bool:
     median_subject = sorted(per, key=per.get)[len(per) // 2]
     curves = {s: _load_npz(out, s, BEST_MODEL, ref) for s in scen}
     ridge = _load_npz(out, scen[0], "ridge", ref)
+    ens = _load_npz(out, scen[0], "ensemble", ref)
     z0 = curves[scen[0]]
     if z0 is None:
         return False
@@ -163,13 +172,17 @@ def _fig_curves(out: Path, by, ref: str, path: Path) -> bool:
                             label=f"CNN-LSTM {s}")
             if ridge is not None and f"{key}|pred" in ridge:
                 ax.plot(t, ridge[f"{key}|pred"][:, j], "--", color="0.5", lw=1.0, label=f"ridge {scen[0]}")
-            ax.set_ylabel(f"{joints[j]} (deg{', change since onset' if ref == 'onset' else ''})", fontsize=8)
+            if ens is not None and f"{key}|pred" in ens:
+                ax.plot(t, ens[f"{key}|pred"][:, j], "-.", color="#17becf", lw=1.2, label=f"ensemble {scen[0]}")
+            ax.set_ylabel(f"{joints[j]}{' change' if ref == 'onset' else ''} (deg)", fontsize=9)
             ax.grid(alpha=0.3)
             if j == 0:
                 ax.set_title(f"{ep}", fontsize=10)
         axes[1, c].set_xlabel("time since movement onset (s)")
     axes[0, 0].legend(frameon=False, fontsize=7)
-    fig.suptitle(f"Predicted vs measured, test subject {median_subject} (median RMSE) — cf. study Fig. 7",
+    what = "angles minus their value at movement onset" if ref == "onset" else "absolute angles"
+    fig.suptitle(f"Predicted vs measured, test subject {median_subject} (median CNN-LSTM RMSE), {what} "
+                 "— cf. study Fig. 7",
                  fontsize=11)
     fig.tight_layout()
     _atomic_fig(fig, path)
@@ -187,11 +200,15 @@ def _fig_polar(out: Path, by, ref: str, path: Path) -> bool:
         return False
     fig = plt.figure(figsize=(7.4, 5.6))
     ax = fig.add_subplot(projection="polar")
+    markers = {"reach_forward": "o", "reach_across": "^"}
     for s, z in got.items():
         a = np.radians(z["reach_ends"][:, 0])
         e = z["reach_ends"][:, 1]
-        ax.scatter(a, e, s=14, alpha=0.55, color=SCEN_COLOR.get(s),
-                   label=f"{s} (mean {e.mean():.1f} cm)")
+        tasks = np.array([lbl.split("|")[1] for lbl in z["reach_ends_label"]])
+        for task in sorted(set(tasks)):
+            sel = tasks == task
+            ax.scatter(a[sel], e[sel], s=16, alpha=0.55, color=SCEN_COLOR.get(s), marker=markers.get(task, "s"),
+                       label=f"{s}, {task} (mean {e[sel].mean():.1f} cm)")
     ax.set_theta_zero_location("N")  # forward = up
     ax.set_theta_direction(1)  # counter-clockwise = to the left (y+)
     lo = min(-30.0, min(float(z["reach_ends"][:, 0].min()) for z in got.values()) - 10)
@@ -199,10 +216,9 @@ def _fig_polar(out: Path, by, ref: str, path: Path) -> bool:
     ax.set_thetamin(max(lo, -180.0))
     ax.set_thetamax(min(hi, 180.0))
     ax.set_rlabel_position(lo + 5)
-    ax.set_xlabel("reaching error (cm)", labelpad=12)
-    ax.set_title(f"Reaching error at the end of each reach (cm), CNN-LSTM, {ref} angles\n"
-                 "angle = fingertip direction seen from the shoulder (up = forward, left = +y) — cf. study Fig. 9",
-                 fontsize=9)
+    ax.set_title(f"Reaching error at the end of each reach, CNN-LSTM, {ref} angles — cf. study Fig. 9\n"
+                 "radius = error (cm); angle = direction of the measured fingertip seen from the shoulder "
+                 "(0 = forward, + = to the left)", fontsize=9)
     ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), frameon=False, fontsize=8)
     _atomic_fig(fig, path)
     plt.close(fig)
@@ -300,7 +316,7 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
     fig_dir = out / "figures"
     for ref in refs:
         for name, fn, args in (
-            (f"fig8_per_subject_rmse_{ref}.png", _fig_per_subject, (by, ref)),
+            (f"fig8_per_subject_rmse_{ref}.png", _fig_per_subject, (by, ref, data.sign_corrected)),
             (f"fig10_cross_subject_box_{ref}.png", _fig_cross_subject, (by, ref)),
             (f"fig7_curves_{ref}.png", _fig_curves, (out, by, ref)),
             (f"fig9_polar_reaching_error_{ref}.png", _fig_polar, (out, by, ref)),
