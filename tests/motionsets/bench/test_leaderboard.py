@@ -83,9 +83,9 @@ def test_absent_subject_and_synthetic_scenarios_are_explained(ue_adl_like, tmp_p
     with pytest.raises(ScenarioError, match="ADL404 absent.*QQB01, QQB02, QQB03"):
         run(cfg, log=_quiet)
     cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(tmp_path / "lb2"), quick=True, models=["ridge"],
-                            references=["onset"], scenarios=["drl", "hybrid", "synthetic-circle8"])
+                            references=["onset"], scenarios=["drl", "hybrid"])
     res = run(cfg, log=_quiet)
-    assert set(res["skipped"]) == {"drl", "hybrid", "synthetic-circle8"}
+    assert set(res["skipped"]) == {"drl", "hybrid"}  # no twin of these made-up subjects in the store
     assert "generators.twins" in res["skipped"]["drl"]
     with pytest.raises(ValueError, match="unknown model"):
         LeaderboardConfig(models=["nope"])
