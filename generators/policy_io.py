@@ -7,6 +7,7 @@ import json
 import zipfile
 from pathlib import Path
 
+import numpy as np
 from pydantic import ValidationError
 
 from schemas.policy import PolicyProvenance
@@ -56,3 +57,25 @@ def load_policy(policy_path: Path, expected_observation_size: int):
             f"({expected_observation_size},): it was trained for another environment version"
         )
     return model, (provenance.model_dump(mode="json", exclude={"learning_curve"}) if provenance else None)
+
+
+class DeterministicActor:
+    """``predict(obs_batch)`` of a SAC model's actor without SB3's per-call checks: the same actions, less
+    overhead per control step (it matters when a rollout queries the policy 100 times per simulated second)."""
+
+    def __init__(self, model):
+        import torch
+
+        self._torch = torch
+        self.actor = model.actor
+        self.actor.set_training_mode(False)
+        low, high = model.action_space.low, model.action_space.high
+        # SAC's actor outputs tanh-squashed actions in [-1, 1]; SB3 rescales them to the action space
+        self._scale, self._offset = (high - low) / 2.0, (high + low) / 2.0
+
+    def predict(self, observations, deterministic: bool = True):
+        torch = self._torch
+        with torch.no_grad():
+            batch = torch.as_tensor(np.asarray(observations, dtype=np.float32))
+            actions = self.actor(batch, deterministic=True).numpy()
+        return actions * self._scale + self._offset, None

@@ -22,7 +22,7 @@ from pydantic import BaseModel, ConfigDict, Field, ValidationError
 from generators.arm import JOINT_NAMES
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.layouts import LayoutError, resolve_layout
-from generators.policy_io import PolicyError, load_policy
+from generators.policy_io import DeterministicActor, PolicyError, load_policy
 from generators.rollout import EpisodeRecord, rollout, tracking_summary
 from generators.train import BUNDLED_POLICY
 from generators.train import run as train_policy
@@ -147,7 +147,7 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
 
     envs = make_envs(config, layout)
     seeds = [config.seed * 1000 + rep for rep in range(config.reps)]
-    records = rollout(policy, envs, seeds=seeds)
+    records = rollout(DeterministicActor(policy), envs, seeds=seeds)
     episodes = [ep for rep, record in enumerate(records) for ep in split_movements(record, rep, layout)]
     summary = tracking_summary(records)
 

@@ -26,7 +26,7 @@ import numpy as np
 import motionsets
 from generators.arm import JOINT_NAMES
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
-from generators.policy_io import load_policy
+from generators.policy_io import DeterministicActor, load_policy
 from generators.rollout import EpisodeRecord, rollout
 from generators.train import BUNDLED_POLICY
 from generators.trajectory import PHASE_OUT
@@ -200,7 +200,8 @@ def main(argv: list[str] | None = None) -> int:
         unknown = [s for s in wanted if s not in subjects]
         if unknown:
             raise ValueError(f"subjects {unknown} are not in {real_dir}/ADLinfo.xlsx; it has {sorted(subjects)}")
-        policy, provenance = load_policy(args.policy, OBSERVATION_SIZE)
+        model, provenance = load_policy(args.policy, OBSERVATION_SIZE)
+        policy = DeterministicActor(model)
         for subject in wanted:
             try:
                 path = build_twin(subjects[subject], real, policy, provenance, args.reps, args.seed, args.version,
