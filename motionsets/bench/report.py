@@ -287,6 +287,14 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
         lines.append(f"- note: {n}")
     if skipped:
         lines += ["", "## Skipped", ""] + [f"- **{k}**: {v}" for k, v in skipped.items()]
+    ran = {k[0] for k in by}
+    not_run = [s for s in cfg.scenarios if s not in ran and s not in skipped and s not in failed]
+    if not_run:
+        lines += ["", f"Not run (no record in `results/`): {', '.join(not_run)}."]
+    missing = [(s, m, r) for s in sorted(ran) for m in cfg.models for r in cfg.references if (s, m, r) not in by]
+    if missing:
+        lines += ["", "Combinations without a record (not run): "
+                  + ", ".join(f"{s}/{m}/{r}" for s, m, r in missing) + "."]
     if failed:
         lines += ["", "## Failed", ""] + [f"- **{k}**: {v}" for k, v in failed.items()]
     for ref in refs:
