@@ -20,9 +20,10 @@ def test_list_shows_every_version(make_dataset, capsys):
     assert "tiny@1.0.0" in out and "tiny@1.1.0" in out and "123" in out  # 40 + 41 + 42 frames
 
 
-def test_list_of_an_empty_root_says_so(capsys):
+def test_list_of_an_empty_root_shows_the_shipped_releases(capsys):
     assert main(["list"]) == 0
-    assert "no datasets" in capsys.readouterr().out
+    out = capsys.readouterr().out
+    assert "reaching-circle8-h0.90@1.0.0" in out and "shipped" in out
 
 
 def test_info_shows_counts_channels_and_provenance(make_dataset, capsys):

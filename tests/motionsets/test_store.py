@@ -102,7 +102,7 @@ def test_existing_version_is_refused_and_untouched(make_dataset):
         make_dataset(description="something else")
     assert snapshot(data_root()) == before
     make_dataset(version="1.0.1")  # a new version is fine
-    assert [d.version for d in motionsets.list_datasets()] == ["1.0.0", "1.0.1"]
+    assert [d.version for d in motionsets.list_datasets() if not d.shipped] == ["1.0.0", "1.0.1"]
 
 
 def test_missing_channel_is_refused_and_nothing_written(make_dataset, tiny_episodes):
@@ -311,7 +311,7 @@ def test_killed_write_leaves_no_version_and_is_cleaned_up_by_the_next(make_datas
     assert done.returncode == 9, done.stderr
     leftovers = [p.name for p in (data_root() / "tiny").iterdir()]
     assert "2.0.0" not in leftovers and any(n.startswith(".tmp-2.0.0-") for n in leftovers)
-    assert [d.version for d in motionsets.list_datasets()] == ["1.0.0"]
+    assert [d.version for d in motionsets.list_datasets() if not d.shipped] == ["1.0.0"]
     assert motionsets.load("tiny").version == "1.0.0"
     with pytest.raises(DatasetNotFoundError, match="has no version 2.0.0; it has 1.0.0"):
         motionsets.load("tiny", version="2.0.0")
