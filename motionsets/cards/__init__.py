@@ -475,7 +475,10 @@ def same_number(a: str, b: str) -> bool:
     (``"65.4341"`` and ``"65.43411600299"`` agree, ``"75"`` and ``"75.0"`` too; ``"1.60"`` and ``"1.61"`` do not)."""
     if a == b:
         return True
-    return abs(float(a) - float(b)) <= 0.5 * max(_ulp(a), _ulp(b)) * (1 + 1e-9)
+    try:
+        return abs(float(a) - float(b)) <= 0.5 * max(_ulp(a), _ulp(b)) * (1 + 1e-9)
+    except OverflowError:  # digits of a hash read as a huge exponent ("5e409"): they agree only as equal text
+        return False
 
 
 def _shape(line: str) -> str:

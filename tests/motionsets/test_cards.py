@@ -297,3 +297,10 @@ def test_card_hdf5_layout_names_the_attributes_the_file_has(synthetic_ds):
         names = [*f.attrs, *group.attrs, *group["elbow_flexion_deg"].attrs]
     assert names and all(name in section for name in names), (names, section)
     assert synthetic_ds.manifest.files["data.h5"].sha256 in section
+
+
+def test_hash_digits_read_as_huge_exponents_do_not_crash_the_comparison():
+    from motionsets.cards import same_number
+
+    assert same_number("5e409", "5e409")
+    assert not same_number("5e409", "6e409")
