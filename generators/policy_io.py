@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import hashlib
 import json
 import zipfile
 from pathlib import Path
@@ -10,6 +9,7 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
+from motionsets.store import sha256_file
 from schemas.policy import PolicyProvenance
 
 
@@ -40,7 +40,7 @@ def load_policy(policy_path: Path, expected_observation_size: int):
             provenance = PolicyProvenance.model_validate(json.loads(prov_path.read_text()))
         except (json.JSONDecodeError, ValidationError) as error:
             raise PolicyError(f"policy provenance {prov_path} is invalid:\n{error}") from error
-        digest = hashlib.sha256(policy_path.read_bytes()).hexdigest()
+        digest = sha256_file(policy_path)
         if digest != provenance.policy_sha256:
             raise PolicyError(
                 f"policy file {policy_path} does not match its provenance {prov_path} "

@@ -19,7 +19,6 @@ from pathlib import Path
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
-from generators.arm import JOINT_NAMES
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.layouts import LayoutError, resolve_layout
 from generators.policy_io import DeterministicActor, PolicyError, load_policy
@@ -94,16 +93,8 @@ def split_movements(record: EpisodeRecord, rep: int, layout: TargetLayout) -> li
     for movement in np.unique(record.movement_index):
         rows = record.movement_index == movement
         target_id = int(record.target_id[rows].max())
-        channels = {
-            "time_s": record.time_s[rows] - record.time_s[rows][0],
-            **{f"{name}_deg": record.joint_angles_deg[rows, j] for j, name in enumerate(JOINT_NAMES)},
-            "fingertip_pos_m": record.fingertip_pos_m[rows],
-            "point_pos_m": record.point_pos_m[rows],
-            "target_id": record.target_id[rows].astype(np.int64),
-            "phase": record.phase[rows].astype(np.int64),
-            "action": record.action[rows].astype(np.float32),
-        }
-        error = np.linalg.norm(record.fingertip_pos_m[rows] - record.point_pos_m[rows], axis=1)
+        channels = record.channels(rows)
+        error = record.tracking_error_m[rows]
         episodes.append(
             Episode(
                 meta=EpisodeMeta(

@@ -32,6 +32,19 @@ class EpisodeRecord:
     def joint(self, name: str) -> np.ndarray:
         return self.joint_angles_deg[:, JOINT_NAMES.index(name)]
 
+    def channels(self, rows: np.ndarray) -> dict[str, np.ndarray]:
+        """The dataset channels (``motionsets.channels.SYNTHETIC_CHANNELS``) of the selected rows, time from 0."""
+        time = self.time_s[rows]
+        return {
+            "time_s": time - time[0],
+            **{f"{name}_deg": self.joint_angles_deg[rows, j] for j, name in enumerate(JOINT_NAMES)},
+            "fingertip_pos_m": self.fingertip_pos_m[rows],
+            "point_pos_m": self.point_pos_m[rows],
+            "target_id": self.target_id[rows].astype(np.int64),
+            "phase": self.phase[rows].astype(np.int64),
+            "action": self.action[rows].astype(np.float32),
+        }
+
 
 class _Recorder:
     def __init__(self, env: ReachingEnv):

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import hashlib
 import json
 import logging
 import os
@@ -30,6 +29,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 
 from generators.envs.reaching_v0 import ReachingEnv
 from generators.rollout import rollout, tracking_summary
+from motionsets.store import sha256_file
 from schemas.layout import ArmGeometry
 from schemas.policy import PolicyProvenance, TrainConfig
 
@@ -178,10 +178,6 @@ def build_model(config: TrainConfig, env: DummyVecEnv) -> SAC:
         device="cpu",
         verbose=0,
     )
-
-
-def sha256_file(path: Path) -> str:
-    return hashlib.sha256(path.read_bytes()).hexdigest()
 
 
 def write_policy_provenance(

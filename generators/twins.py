@@ -107,17 +107,8 @@ def real_durations(real: motionsets.Dataset, subject: str) -> dict[str, float]:
 
 def out_phase_episodes(record: EpisodeRecord, subject: str, task: str, rep: int) -> Episode:
     rows = record.phase == PHASE_OUT
-    time = record.time_s[rows]
-    channels = {
-        "time_s": time - time[0],
-        **{f"{name}_deg": record.joint_angles_deg[rows, j] for j, name in enumerate(JOINT_NAMES)},
-        "fingertip_pos_m": record.fingertip_pos_m[rows],
-        "point_pos_m": record.point_pos_m[rows],
-        "target_id": record.target_id[rows].astype(np.int64),
-        "phase": record.phase[rows].astype(np.int64),
-        "action": record.action[rows].astype(np.float32),
-    }
-    error = np.linalg.norm(record.fingertip_pos_m[rows] - record.point_pos_m[rows], axis=1)
+    channels = record.channels(rows)
+    error = record.tracking_error_m[rows]
     return Episode(
         meta=EpisodeMeta(
             episode_id=f"{task}-rep{rep:02d}",
