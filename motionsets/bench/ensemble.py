@@ -36,4 +36,18 @@ class Ensemble(BenchModel):
         return info
 
     def predict(self, X: np.ndarray) -> np.ndarray:
-        return np.mean([np.asarray(m.predict(X), dtype=np.float64) for m in self.members_], axis=0)
+        return self.combine([m.predict(X) for m in self.members_])
+
+    def _predict_test(self, test: Windows) -> np.ndarray:
+        return self.combine([m._predict_test(test) for m in self.members_])
+
+    @classmethod
+    def member_specs(cls, settings: dict[str, Any]) -> list[tuple[str, dict[str, Any]]]:
+        """(name, settings) of each member: the benchmark reuses their predictions when it has them."""
+        s = {**cls.defaults, **settings}
+        return [(name, dict(s["member_settings"].get(name, {}))) for name in s["members"]]
+
+    @staticmethod
+    def combine(predictions: list[np.ndarray]) -> np.ndarray:
+        """The ensemble's prediction from its members' (same windows, same order)."""
+        return np.mean([np.asarray(p, dtype=np.float64) for p in predictions], axis=0)

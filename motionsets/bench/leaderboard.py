@@ -39,14 +39,15 @@ RESULT_TEMPLATE = "{scenario}__{model}__{reference}.json"
 
 #: Model settings of the full leaderboard (sized for the 30-minute budget on 2 cores).
 FULL_SETTINGS: dict[str, dict[str, Any]] = {
-    "cnn_lstm": {"epochs": 20, "patience": 4, "batch_size": 32, "lr": 3e-3, "max_train_windows": 400},
+    "cnn_lstm": {"epochs": 20, "patience": 4, "batch_size": 32, "lr": 3e-3, "max_train_windows": 400,
+                 "predict_hop": 10},
     "mlp": {"epochs": 40, "patience": 5, "batch_size": 512},
     "rbf": {"kmeans_iters": 10},
 }
 #: Model settings of ``--quick`` (minutes, for CI): a small CNN-LSTM.
 QUICK_SETTINGS: dict[str, dict[str, Any]] = {
     "cnn_lstm": {"hidden": 32, "conv_channels": 16, "epochs": 4, "patience": 2, "batch_size": 32, "lr": 3e-3,
-                 "max_train_windows": 200},
+                 "max_train_windows": 200, "predict_hop": 10},
     "mlp": {"hidden": 32, "epochs": 20, "patience": 5},
     "rbf": {"n_centres": 16, "kmeans_iters": 5},
 }
@@ -69,7 +70,10 @@ class LeaderboardConfig(BaseModel):
     seeds: list[int] = Field(default_factory=lambda: [0, 1, 2], description="seeds (3 for the leaderboard)")
     subjects: list[str] | None = Field(default=None, description="subjects to make folds for (default all)")
     window: int = Field(default=50, ge=1, description="window length in samples (100 Hz)")
-    threads: int = Field(default=1, ge=1, description="torch threads")
+    threads: int = Field(default=1, ge=1, description="torch threads per worker")
+    workers: int = Field(default_factory=lambda: min(2, os.cpu_count() or 1), ge=1,
+                         description="processes that fit folds and seeds in parallel (default: 2, or 1 on a "
+                         "1-core machine)")
     generate: bool = Field(default=False, description="make missing synthetic twins with the generator command")
     force: bool = Field(default=False, description="recompute results even when their inputs did not change")
     render_only: bool = Field(default=False, description="train nothing: render README.md and the figures from "
@@ -163,7 +167,7 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
     """Run the leaderboard; returns ``{"results": {name: record}, "skipped": {...}, "failed": {...}}``."""
     from motionsets.bench.data import load_bench_data
     from motionsets.bench.report import render
-    from motionsets.bench.runner import fold_windows, input_hash, run_job
+    from motionsets.bench.runner import fold_windows, input_hash, memo_from_cache, run_job
 
     cfg = config.effective()
     out = Path(cfg.out)
@@ -186,6 +190,7 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
     results: dict[str, BenchmarkResult] = {}
     skipped: dict[str, str] = {}
     failed: dict[str, str] = {}
+    memo: dict = {}  # (scenario, reference, model, settings, fold, seed) -> predictions, for combined models
     if cfg.render_only:
         for path in sorted((out / RESULTS_DIR).glob("*.json")):
             rec = read_json_artifact(BenchmarkResult, path)
@@ -228,6 +233,9 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
                 if rec is not None:
                     results[name] = rec
                     log(f"reuse {name} (inputs unchanged)")
+                    if npz.is_file():
+                        with np.load(npz) as arrays:
+                            memo_from_cache(arrays, rec, cfg.settings(model), memo)
                     continue
                 try:
                     if fws is None:
@@ -235,7 +243,8 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
                     log(f"run {name}: {len(fws)} fold(s) x {len(cfg.seeds)} seed(s)")
                     job = run_job(scenario, model, reference, fws, cfg.seeds, cfg.settings(model), data,
                                   {**job_cfg, "input_hash": digest, "data_checksums": checks,
-                                   "sign_corrected": data.sign_corrected}, log=log)
+                                   "sign_corrected": data.sign_corrected}, log=log,
+                                  workers=cfg.workers, memo=memo)
                 except Exception as err:  # noqa: BLE001 - one failing job must not lose the others
                     failed[name] = f"{type(err).__name__}: {err}"
                     log(f"FAIL {name}: {failed[name]}")
@@ -265,6 +274,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     p.add_argument("--seeds", nargs="+", type=int, default=None, help=f["seeds"].description)
     p.add_argument("--subjects", nargs="+", default=None, help=f["subjects"].description)
     p.add_argument("--threads", type=int, default=1, help=f["threads"].description)
+    p.add_argument("--workers", type=int, default=None, help=f["workers"].description)
     p.add_argument("--generate", action="store_true", help=f["generate"].description)
     p.add_argument("--force", action="store_true", help=f["force"].description)
     p.add_argument("--render-only", action="store_true", help=f["render_only"].description)

@@ -38,6 +38,7 @@ __all__ = [
     "RBFNetwork",
     "Ridge",
     "get_model",
+    "hop_plan",
     "register_model",
     "window_features",
 ]
@@ -92,6 +93,12 @@ class BenchModel:
     def predict(self, X: np.ndarray) -> np.ndarray:
         raise NotImplementedError
 
+    @classmethod
+    def member_specs(cls, settings: dict[str, Any]) -> list[tuple[str, dict[str, Any]]]:
+        """A model built from other registered models returns their (name, settings), and a ``combine``
+        static method; the benchmark then averages predictions it already has instead of refitting."""
+        return []
+
     # --- helpers for subclasses and the benchmark ----------------------------------------------------------
     def check_fit_input(self, train: Windows, val: Windows) -> None:
         if len(train) == 0:
@@ -120,7 +127,7 @@ class BenchModel:
     def predict_windows(self, test: Windows) -> np.ndarray:
         """``predict`` with the channel check before and a NaN check after."""
         self.check_test(test)
-        y = np.asarray(self.predict(test.X), dtype=np.float64)
+        y = np.asarray(self._predict_test(test), dtype=np.float64)
         if y.shape != (len(test), len(test.outputs)):
             raise ModelError(f"{self.name}: predict returned shape {y.shape}, "
                              f"expected {(len(test), len(test.outputs))}")
@@ -128,6 +135,37 @@ class BenchModel:
             raise ModelError(f"{self.name}: predictions contain {int((~np.isfinite(y)).sum())} NaN/inf values "
                              "(diverged training?)")
         return y
+
+    def _predict_test(self, test: Windows) -> np.ndarray:
+        """The predictions of ``predict_windows`` (a model that can use the windows' episode/sample map to
+        predict faster overrides this; the default is ``predict(test.X)``)."""
+        return self.predict(test.X)
+
+
+def hop_plan(episode: np.ndarray, t: np.ndarray, hop: int) -> tuple[np.ndarray, np.ndarray]:
+    """Which window's outputs predict each window, for a sequence model evaluated every ``hop`` samples.
+
+    Per episode, from its last window backwards: a window becomes an *anchor* when no anchor lies within
+    ``hop - 1`` samples after it; every window is predicted by the first anchor at or after it, at the step
+    ``back`` samples before that anchor's end. The prediction of sample ``t`` then sees the last ``W - back``
+    samples of its window (``back < hop``). Returns ``(anchor, back)``, both (N,) int.
+    """
+    if hop < 1:
+        raise ModelError(f"predict_hop must be >= 1, got {hop}")
+    anchor = np.arange(len(t))
+    back = np.zeros(len(t), dtype=np.int64)
+    if hop == 1:
+        return anchor, back
+    for e in np.unique(episode):
+        idx = np.flatnonzero(episode == e)
+        order = idx[np.argsort(-t[idx], kind="stable")]
+        a = order[0]
+        for i in order:
+            if t[a] - t[i] >= hop:
+                a = i
+            anchor[i] = a
+            back[i] = t[a] - t[i]
+    return anchor, back
 
 
 # --------------------------------------------------------------------------------------------------------------
@@ -326,6 +364,7 @@ class _TorchModel(BenchModel):
         Ytr = torch.from_numpy(self.ys_(Ytr).astype(np.float32))
         Xv = torch.from_numpy(self._inputs(val.X))
         Yv = torch.from_numpy(self.ys_(val.y_last).astype(np.float32))
+        val_plan = self._plan(val)
         self.net_ = self._build(Xtr.shape[-1], train.Y.shape[-1])
         opt = torch.optim.Adam(self.net_.parameters(), lr=s["lr"], weight_decay=s["weight_decay"])
         bf16 = _bf16_available() if s["bf16"] is None else bool(s["bf16"])
@@ -343,7 +382,7 @@ class _TorchModel(BenchModel):
                     loss = self._loss(torch, self.net_, Xtr[idx], Ytr[idx])
                 loss.backward()
                 opt.step()
-            val_mse = float(((self._predict_norm(Xv) - Yv) ** 2).mean())
+            val_mse = float(((self._predict_norm(Xv, val_plan) - Yv) ** 2).mean())
             history.append(val_mse)
             if not np.isfinite(val_mse):
                 raise ModelError(f"{self.name}: validation loss became {val_mse} at epoch {epoch + 1} "
@@ -362,19 +401,38 @@ class _TorchModel(BenchModel):
         return {"epochs": len(history), "best_epoch": int(np.argmin(history)) + 1, "train_windows": int(n),
                 "val_mse_norm": float(best), "fit_s": time.perf_counter() - t0, "bf16": bf16}
 
-    def _predict_norm(self, Xn, batch: int = 2048):
+    def _plan(self, windows: Windows) -> tuple[np.ndarray, np.ndarray] | None:
+        """How ``windows`` are evaluated: None, each window on its own (models without a hop)."""
+        return None
+
+    def _predict_norm(self, Xn, plan: tuple[np.ndarray, np.ndarray] | None = None, batch: int = 2048):
+        """Normalised predictions of normalised windows; with a :func:`hop_plan`, only the anchors run."""
         torch = _torch()
         self.net_.eval()
         out = []
+        if plan is None:
+            with torch.no_grad():
+                for i in range(0, Xn.shape[0], batch):
+                    out.append(self._forward_last(self.net_, Xn[i:i + batch]))
+            return torch.cat(out)
+        anchor, back = plan
+        uniq, inv = np.unique(anchor, return_inverse=True)
         with torch.no_grad():
-            for i in range(0, Xn.shape[0], batch):
-                out.append(self._forward_last(self.net_, Xn[i:i + batch]))
-        return torch.cat(out)
+            for i in range(0, len(uniq), batch):
+                out.append(self.net_(Xn[torch.from_numpy(uniq[i:i + batch])]))
+        full = torch.cat(out)  # (anchors, W, C_out)
+        step = Xn.shape[1] - 1 - back
+        return full[torch.from_numpy(inv.reshape(-1)), torch.from_numpy(step)]
 
     def predict(self, X: np.ndarray) -> np.ndarray:
         torch = _torch()
         Xn = torch.from_numpy(self._inputs(X))
         return self.ys_.inverse(self._predict_norm(Xn).numpy().astype(np.float64))
+
+    def _predict_test(self, test: Windows) -> np.ndarray:
+        torch = _torch()
+        Xn = torch.from_numpy(self._inputs(test.X))
+        return self.ys_.inverse(self._predict_norm(Xn, self._plan(test)).numpy().astype(np.float64))
 
 
 @register_model("mlp")
@@ -437,15 +495,29 @@ class CNNLSTM(_TorchModel):
     each step is a prediction from the samples up to it), which gives each window W targets instead of one;
     the training windows are thinned to one every ``train_stride`` samples (overlapping windows repeat the same
     targets); by default the stride is the smallest that keeps at most ``max_train_windows`` windows per epoch,
-    capped at the window length so that every sample is still a target. ``predict`` returns the output at each window's last step, which is also what the streaming
-    form (:mod:`motionsets.bench.streaming`) gives after reading the window's samples one at a time.
+    capped at the window length so that every sample is still a target. ``predict`` returns the output at each
+    window's last step, which is also what the streaming form (:mod:`motionsets.bench.streaming`) gives after
+    reading the window's samples one at a time.
+
+    ``predict_hop`` > 1 makes scoring (``predict_windows``, and the validation loss of early stopping) run
+    the network on one window every ``predict_hop`` samples of an episode and read each sample's prediction at
+    its step inside that window (:func:`hop_plan`): the prediction of a sample then sees its last
+    ``W - predict_hop + 1`` to ``W`` samples instead of exactly ``W``, for ``predict_hop`` times less
+    computation. The network is trained to predict at every step of a window, so these are predictions it was
+    trained for; the leaderboard uses 10 (41 to 50 samples of context, 0.41-0.5 s).
     Inputs and outputs are standardised per channel with training statistics; bfloat16 autocast is used on
     CPUs with AMX/AVX512-BF16 (weights and optimiser stay float32).
     """
 
     defaults: ClassVar[dict[str, Any]] = {**_TorchModel.defaults, "conv_channels": 64, "kernel": 5,
                                           "hidden": 256, "layers": 2, "train_stride": None,
-                                          "max_train_windows": 400}
+                                          "max_train_windows": 400, "predict_hop": 1}
+
+    def _plan(self, windows: Windows) -> tuple[np.ndarray, np.ndarray] | None:
+        hop = int(self.settings["predict_hop"])
+        if hop > windows.X.shape[1]:
+            raise ModelError(f"cnn_lstm: predict_hop {hop} exceeds the window ({windows.X.shape[1]} samples)")
+        return None if hop == 1 else hop_plan(windows.episode, windows.t, hop)
 
     def _build(self, n_in: int, n_out: int):
         s = self.settings

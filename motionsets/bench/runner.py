@@ -4,8 +4,10 @@ from __future__ import annotations
 
 import hashlib
 import json
+import multiprocessing as mp
 import time
 from collections import defaultdict
+from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
@@ -14,13 +16,14 @@ from typing import Any
 import numpy as np
 
 from motionsets.bench.metrics import fingertip_position_m, pearson_r, reaching_error_cm, rmse_deg, summarize
-from motionsets.bench.models import get_model
+from motionsets.bench.models import MODELS, get_model
 from motionsets.bench.scenarios import BenchData, Fold, reach_ends
 from motionsets.bench.windows import Windows, make_windows
 from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS
 from schemas import BenchmarkResult
 
-__all__ = ["FoldWindows", "JobOutput", "code_digest", "fold_windows", "input_hash", "run_job"]
+__all__ = ["FoldWindows", "JobOutput", "code_digest", "fold_windows", "input_hash", "memo_from_cache",
+           "prediction_key", "run_job"]
 
 JOINTS = ("elbow_flexion", "forearm_pronation")
 VAL_STRIDE = 5
@@ -102,9 +105,110 @@ def _score_subject(fw: FoldWindows, y_pred: np.ndarray, mask: np.ndarray, data: 
     return out
 
 
+#: What forked workers read (set just before the pool is made, so the children inherit it unpickled).
+_WORK: dict[str, Any] = {}
+
+
+def _fit_unit(unit: tuple[int, tuple[int, ...]]) -> tuple[dict[str, Any], dict[int, np.ndarray]]:
+    """Fit one model (seed, training data) and predict the test windows of every fold that shares it."""
+    seed, fold_idx = unit
+    fws: list[FoldWindows] = _WORK["fold_ws"]
+    first = fws[fold_idx[0]]
+    m = get_model(_WORK["model"], seed=seed, **_WORK["settings"])
+    try:
+        info = m.fit(first.train, first.val)
+        preds = {i: m.predict_windows(fws[i].test) for i in fold_idx}
+    except Exception as err:
+        raise type(err)(f"{_WORK['name']}, fold {first.fold.key}, seed {seed}: {err}") from err
+    if "epochs" in info:
+        _WORK["log"](f"    fold {first.fold.key} seed {seed}: {info['epochs']} epochs, {info.get('fit_s', 0):.0f} s")
+    return info, preds
+
+
+def _fit_units(model: str, seeds: list[int], fold_ws: list[FoldWindows]) -> list[tuple[int, tuple[int, ...]]]:
+    """The distinct fits of a job: one per seed (one in all for a deterministic model) and training data.
+
+    Folds with the same training and validation episodes (``drl``: the same twins for every test subject)
+    share one fit, which then predicts each fold's test subject."""
+    by_train: dict[tuple, list[int]] = {}
+    for i, fw in enumerate(fold_ws):
+        key = (tuple(e.meta.episode_id for e in fw.fold.train), tuple(e.meta.episode_id for e in fw.fold.val))
+        by_train.setdefault(key, []).append(i)
+    fit_seeds = seeds[:1] if MODELS[model].deterministic else seeds
+    return [(seed, tuple(idx)) for seed in fit_seeds for idx in by_train.values()]
+
+
+def _fit_all(name: str, model: str, settings: dict[str, Any], seeds: list[int], fold_ws: list[FoldWindows],
+             workers: int, log) -> dict[tuple[int, int], tuple[dict[str, Any], np.ndarray]]:
+    """(fold index, seed) -> (fit info, test predictions), fitting in ``workers`` forked processes."""
+    units = _fit_units(model, seeds, fold_ws)
+    _WORK.update(name=name, model=model, settings=settings, fold_ws=fold_ws, log=log)
+    try:
+        if workers > 1 and len(units) > 1 and "fork" in mp.get_all_start_methods():
+            with ProcessPoolExecutor(min(workers, len(units)), mp_context=mp.get_context("fork")) as pool:
+                done = list(pool.map(_fit_unit, units))
+        else:
+            done = [_fit_unit(u) for u in units]
+    finally:
+        _WORK.clear()
+    out = {}
+    for (seed, fold_idx), (info, preds) in zip(units, done, strict=True):
+        for s in (seeds if MODELS[model].deterministic else [seed]):
+            for i in fold_idx:
+                out[(i, s)] = (info, preds[i])
+    return out
+
+
+def prediction_key(fold: str, seed: int) -> str:
+    """Key of a (fold, seed)'s test predictions in a job's cached arrays (``cache/*.npz``)."""
+    return f"pred@{seed}@{fold}"
+
+
+def memo_from_cache(arrays, record: BenchmarkResult, settings: dict[str, Any], memo: dict) -> bool:
+    """Put a reused record's cached predictions into ``memo``; False when some are missing."""
+    fit = record.config.get("fit", {})
+    entries = {}
+    for fold in record.config.get("folds", []):
+        for seed in record.seeds:
+            k = prediction_key(fold, seed)
+            if k not in arrays:
+                return False
+            entries[_memo_key(record.scenario, record.config["reference"], record.model, settings, fold, seed)] = (
+                dict(fit.get(f"{fold}/{seed}", {})), np.asarray(arrays[k], dtype=np.float64))
+    memo.update(entries)
+    return True
+
+
+def _memo_key(scenario: str, reference: str, model: str, settings: dict[str, Any], fold: str, seed: int) -> str:
+    return json.dumps([scenario, reference, model, settings, fold, seed], sort_keys=True, default=str)
+
+
+def _from_members(scenario: str, model: str, reference: str, settings: dict[str, Any], seeds: list[int],
+                  fold_ws: list[FoldWindows], memo: dict | None):
+    """A combined model's predictions from its members' predictions in ``memo``; None when one is missing."""
+    cls = MODELS[model]
+    specs = cls.member_specs(settings)
+    if not specs or memo is None:
+        return None
+    out = {}
+    for i, fw in enumerate(fold_ws):
+        for seed in seeds:
+            got = [memo.get(_memo_key(scenario, reference, n, s, fw.fold.key, seed)) for n, s in specs]
+            if any(g is None for g in got):
+                return None
+            info = {f"{n}.{k}": v for (n, _), (inf, _) in zip(specs, got, strict=True) for k, v in inf.items()}
+            out[(i, seed)] = (info, cls.combine([y for _, y in got]))
+    return out
+
+
 def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows], seeds: list[int],
-            settings: dict[str, Any], data: BenchData, config: dict[str, Any], log=print) -> JobOutput:
+            settings: dict[str, Any], data: BenchData, config: dict[str, Any], log=print, workers: int = 1,
+            memo: dict | None = None) -> JobOutput:
     """Fit ``model`` on every fold and seed, score it per test subject, and build the validated record.
+
+    Fits run in ``workers`` processes; folds that share their training data share a fit. ``memo`` (a dict
+    kept across jobs) receives every (fold, seed)'s predictions, and a model made of members
+    (``member_specs``) is computed from them when they are all there, without refitting.
 
     Raises :class:`motionsets.bench.models.ModelError` (NaN predictions, mismatched channels) naming the fold.
     """
@@ -116,23 +220,17 @@ def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows
     ends: list = []
     fit_info = {}
     cross_subject = scenario in ("human-sparse", "hybrid")
-    once: dict[str, tuple] = {}  # deterministic models: fold key -> (info, predictions) of the first seed
+    fitted = _from_members(scenario, model, reference, settings, seeds, fold_ws, memo)
+    if fitted is not None:
+        log(f"    {model}: combined from its members' predictions (no refit)")
+    else:
+        fitted = _fit_all(f"{scenario}/{model}/{reference}", model, settings, seeds, fold_ws, workers, log)
     for seed in seeds:
-        for fw in fold_ws:
-            m = get_model(model, seed=seed, **settings)
-            try:
-                if m.deterministic and fw.fold.key in once:
-                    info, y = once[fw.fold.key]
-                else:
-                    info = m.fit(fw.train, fw.val)
-                    y = m.predict_windows(fw.test)
-                    if m.deterministic:
-                        once[fw.fold.key] = (info, y)
-            except Exception as err:
-                raise type(err)(f"{scenario}/{model}/{reference}, fold {fw.fold.key}, seed {seed}: {err}") from err
+        for i, fw in enumerate(fold_ws):
+            info, y = fitted[(i, seed)]
+            if memo is not None:
+                memo[_memo_key(scenario, reference, model, settings, fw.fold.key, seed)] = (info, y)
             fit_info[f"{fw.fold.key}/{seed}"] = {k: v for k, v in info.items() if isinstance(v, (int, float, bool))}
-            if "epochs" in info:
-                log(f"    fold {fw.fold.key} seed {seed}: {info['epochs']} epochs, {info.get('fit_s', 0):.0f} s")
             subj_of_window = np.array([fw.test.subjects[e] or "synthetic" for e in fw.test.episode])
             subjects = sorted(set(subj_of_window))
             scores = {}
@@ -149,6 +247,7 @@ def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows
                 for s, sc in scores.items():
                     for name, v in sc.items():
                         per_key[name][(s, seed)] = v
+            curves[prediction_key(fw.fold.key, seed)] = np.asarray(y, dtype=np.float64)
             if seed == seeds[0]:
                 for e, ep in enumerate(fw.fold.test):
                     sel = fw.test.episode == e

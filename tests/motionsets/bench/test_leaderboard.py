@@ -117,3 +117,35 @@ def test_quick_leaderboard_on_the_real_database(tmp_path):
     # --quick keeps 3 subjects (2 train each): RMSEs are not meaningful, the shape of the elbow flexion is
     assert ridge["elbow_flexion_r"] > 0.8
     assert res["results"]["human-avg__ridge__onset"].test_subjects == ["ADL001", "ADL002", "ADL003"]
+
+
+def test_shared_training_fits_once_workers_and_members_change_no_number(ue_adl_like, tmp_path):
+    """drl-like folds (same training data, different test subject) share one fit; 2 worker processes give
+    the numbers 1 gives; the ensemble computed from its members' predictions equals the ensemble refitted."""
+    from motionsets.bench.data import load_bench_data
+    from motionsets.bench.runner import _fit_units, fold_windows, run_job
+    from motionsets.bench.scenarios import folds
+
+    data = load_bench_data(ue_adl_like)
+    fs = folds("human-avg", data)
+    shared = [type(f)(f.key, fs[0].train, fs[0].val, f.test, f.train_data, f.test_data) for f in fs]
+    fws = [fold_windows(f, 20, "onset") for f in shared]
+    assert len(_fit_units("cnn_lstm", [0, 1], fws)) == 2  # one per seed, not per test subject
+    assert len(_fit_units("ridge", [0, 1], fws)) == 1  # deterministic: once in all
+    cfg = LeaderboardConfig(quick=True)
+    settings = {**cfg.settings("cnn_lstm"), "epochs": 2}
+    one = run_job("human-avg", "cnn_lstm", "onset", fws, [0, 1], settings, data, {}, log=_quiet, workers=1)
+    two = run_job("human-avg", "cnn_lstm", "onset", fws, [0, 1], settings, data, {}, log=_quiet, workers=2)
+    for k, v in one.record.metrics.items():
+        assert two.record.metrics[k] == pytest.approx(v, rel=1e-9, abs=1e-9), k
+    ens_settings = {"members": ["ridge", "cnn_lstm"], "member_settings": {"ridge": {}, "cnn_lstm": settings}}
+    memo = {}
+    for name, s in (("ridge", {}), ("cnn_lstm", settings)):
+        run_job("human-avg", name, "onset", fws, [0], s, data, {}, log=_quiet, memo=memo)
+    lines = []
+    combined = run_job("human-avg", "ensemble", "onset", fws, [0], ens_settings, data, {}, log=lines.append,
+                       memo=memo)
+    assert any("no refit" in line for line in lines)
+    refit = run_job("human-avg", "ensemble", "onset", fws, [0], ens_settings, data, {}, log=_quiet)
+    assert combined.record.metrics["elbow_rmse_deg"] == pytest.approx(refit.record.metrics["elbow_rmse_deg"],
+                                                                      rel=1e-6)

@@ -104,3 +104,38 @@ def test_cnn_lstm_is_deterministic_for_a_seed(tiny_episodes):
     a.fit(tr, va)
     b.fit(tr, va)
     np.testing.assert_array_equal(a.predict_windows(te), b.predict_windows(te))
+
+
+def test_hop_plan_maps_every_window_to_an_anchor_within_the_hop(tiny_episodes):
+    from motionsets.bench.models import hop_plan
+
+    w = make_windows(tiny_episodes[:3], 20, 1, SHOULDER_CHANNELS, ELBOW_CHANNELS, "onset")
+    anchor, back = hop_plan(w.episode, w.t, 7)
+    assert np.all(w.episode[anchor] == w.episode)  # never another episode's window
+    assert np.all(w.t[anchor] - w.t == back) and np.all((back >= 0) & (back < 7))
+    assert np.all(back[anchor] == 0)  # an anchor predicts itself
+    for e in np.unique(w.episode):  # the reach end is an anchor; anchors lie 7 samples apart
+        ts = np.sort(np.unique(w.t[anchor[w.episode == e]]))
+        assert ts[-1] == w.t[w.episode == e].max() and np.all(np.diff(ts) == 7)
+    assert np.array_equal(hop_plan(w.episode, w.t, 1)[0], np.arange(len(w)))
+
+
+def test_cnn_lstm_predict_hop_reads_the_same_network_inside_anchor_windows(tiny_episodes):
+    from motionsets.bench.models import hop_plan
+
+    tr, va, te = _split(tiny_episodes)
+    m = get_model("cnn_lstm", seed=0, **{**FAST["cnn_lstm"], "epochs": 3, "predict_hop": 5})
+    m.fit(tr, va)
+    hopped, exact = m.predict_windows(te), m.predict(te.X)
+    anchor, back = hop_plan(te.episode, te.t, 5)
+    np.testing.assert_allclose(hopped[back == 0], exact[back == 0], atol=1e-4)  # anchors: the window itself
+    # elsewhere: the same window shortened by `back` oldest samples; a step inside the anchor's output
+    import torch
+
+    Xn = torch.from_numpy(m._inputs(te.X))
+    i = int(np.flatnonzero(back == 3)[0])
+    with torch.no_grad():
+        step = m.net_(Xn[anchor[i]:anchor[i] + 1])[0, -1 - 3].numpy()
+    np.testing.assert_allclose(hopped[i], m.ys_.inverse(step[None].astype(np.float64))[0], atol=1e-4)
+    with pytest.raises(ModelError, match="exceeds the window"):
+        get_model("cnn_lstm", seed=0, **{**FAST["cnn_lstm"], "epochs": 1, "predict_hop": 99}).fit(tr, va)
