@@ -4,8 +4,11 @@
 
 For every subject of the real ``ue-adl`` dataset (published first from ``--real-dir`` when the store lacks it):
 - the arm: the subject's measured right upper-arm and forearm lengths, hand 0.108 x height (Winter), mass;
-- the layout ``ue-adl-<subject>``: the start (hands on the table near the body), the forward and the across
-  target of :func:`motionsets.real.protocol.targets_for_subject`, on a 0.74 m table;
+- the start: the database's own onset posture (:data:`motionsets.real.protocol.START_POSTURE_DEG`, medians
+  of the 12 subjects), so the fingertip starts where that posture puts it with this subject's arm, and the
+  table (0.74 m high) lies at the fingertip's height;
+- the layout ``ue-adl-<subject>``: from that start to the forward and the across target of
+  :func:`motionsets.real.protocol.protocol_targets` on that table;
 - the timing: the subject's own mean right-arm movement time of each task (the real trials run onset to offset);
 - one episode per repetition and task, holding the moving point's out phase only, as the real trials do.
 
@@ -21,10 +24,11 @@ import argparse
 import sys
 from pathlib import Path
 
+import mujoco
 import numpy as np
 
 import motionsets
-from generators.arm import JOINT_NAMES
+from generators.arm import JOINT_NAMES, ArmIndex, build_model, fingertip_position
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.policy_io import DeterministicActor, load_policy
 from generators.rollout import EpisodeRecord, rollout
@@ -34,7 +38,7 @@ from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.episode import Episode
 from motionsets.paths import ue_adl_dir
 from motionsets.provenance import make_provenance
-from motionsets.real.protocol import targets_for_subject
+from motionsets.real.protocol import START_POSTURE_DEG, protocol_targets
 from motionsets.real.ue_adl import DATASET_ID as REAL_ID
 from motionsets.real.ue_adl import SubjectInfo, UEADLConfig, read_subjects
 from motionsets.real.ue_adl import run as publish_real
@@ -45,6 +49,8 @@ from schemas.layout import ArmGeometry, Target, TargetLayout, Timing
 TABLE_HEIGHT_M = 0.74
 TWIN_REACH_FRACTION = 0.965  # just inside the env's own limit (0.97)
 TASK_TARGETS = {"reach_forward": 1, "reach_across": 2}
+#: 1.1.0: twins start from the database's onset posture (1.0.0 started from the protocol's fitted start point)
+TWIN_VERSION = "1.1.0"
 
 
 def twin_id(subject: str) -> str:
@@ -70,11 +76,26 @@ def _pull_in(point: np.ndarray, limit_m: float) -> np.ndarray:
     return np.array([*(direction * horizontal), point[2]])
 
 
+def start_fingertip_m(arm: ArmGeometry, posture_deg: tuple[float, ...]) -> np.ndarray:
+    """Where ``posture_deg`` (one angle per joint of :data:`JOINT_NAMES`) puts the fingertip, relative to the
+    shoulder (m), by MuJoCo's forward kinematics of ``arm``."""
+    model = build_model(arm)
+    data = mujoco.MjData(model)
+    data.qpos[:] = np.radians(posture_deg)
+    mujoco.mj_kinematics(model, data)
+    return fingertip_position(data, ArmIndex(model)).copy()
+
+
 def subject_layout(info: SubjectInfo) -> tuple[TargetLayout, ArmGeometry, dict]:
-    protocol = targets_for_subject(info, "right")
-    arm = subject_arm(info, protocol.table_below_shoulder_m)
+    # the start posture is the database's (the protocol's own start azimuth is far more lateral than the
+    # recorded angles, see motionsets.real.protocol); the table lies where that posture puts the fingertip
+    posture = tuple(float(START_POSTURE_DEG.get(f"{name}_deg", 0.0)) for name in JOINT_NAMES)
+    start = start_fingertip_m(subject_arm(info, 0.5), posture)  # relative to the shoulder: its height is moot
+    table_below_shoulder = float(-start[2])
+    protocol = protocol_targets(info.upper_arm_m("right"), info.forearm_m("right"), info.hand_m,
+                                table_below_shoulder, subject=info.subject)
+    arm = subject_arm(info, table_below_shoulder)
     limit = TWIN_REACH_FRACTION * arm.reach_m
-    start = np.array(protocol.start_m)
     pulled = {}
     targets = []
     for task, target_id in TASK_TARGETS.items():
@@ -89,9 +110,11 @@ def subject_layout(info: SubjectInfo) -> tuple[TargetLayout, ArmGeometry, dict]:
         centre_above_desk_m=0.0,
         targets=tuple(targets),
     )
-    start_posture = tuple(protocol.start_angles_deg[f"{name}_deg"] for name in JOINT_NAMES)
-    return layout, arm, {"protocol": protocol.model_dump(mode="json"), "pulled_in_m": pulled,
-                         "start_posture_deg": start_posture}
+    # protocol_targets' own start point (its azimuth fit) is not used: the start is the posture's fingertip
+    targets_only = protocol.model_dump(mode="json", exclude={"start_m", "start_angles_deg", "start_azimuth_deg",
+                                                             "start_elbow_flexion_deg"})
+    return layout, arm, {"protocol": targets_only, "pulled_in_m": pulled, "start_posture_deg": posture,
+                         "start_m": [round(float(v), 4) for v in start]}
 
 
 def real_durations(real: motionsets.Dataset, subject: str) -> dict[str, float]:
@@ -154,7 +177,7 @@ def build_twin(info: SubjectInfo, real: motionsets.Dataset, policy, policy_prove
                    "arm": arm.model_dump(mode="json"), "geometry": geometry_notes,
                    "final_tracking_error_cm": tracking, "twin_of": info.subject},
         description=(f"Synthetic twin of UE_ADL subject {info.subject}'s right arm: reach forward and reach across "
-                     f"from the protocol's start posture, {reps} repetitions each, out phase only, by the SAC "
+                     f"from the database's median onset posture, {reps} repetitions each, out phase only, by the SAC "
                      "policy in MuJoCo at 100 Hz; angles in the simulator's convention motionsets-arm-v1."),
         license="MIT",
         root=root,
@@ -178,7 +201,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--reps", type=int, default=5, help="repetitions per task (the database has 5 trials)")
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--policy", type=Path, default=BUNDLED_POLICY)
-    parser.add_argument("--version", default="1.0.0")
+    parser.add_argument("--version", default=TWIN_VERSION)
     parser.add_argument("--out", type=Path, help="data root (default $MOTIONSETS_DATA_ROOT)")
     args = parser.parse_args(argv)
     try:

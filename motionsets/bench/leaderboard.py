@@ -39,7 +39,7 @@ RESULT_TEMPLATE = "{scenario}__{model}__{reference}.json"
 
 #: Model settings of the full leaderboard (sized for the 30-minute budget on 2 cores).
 FULL_SETTINGS: dict[str, dict[str, Any]] = {
-    "cnn_lstm": {"epochs": 20, "patience": 4, "batch_size": 32, "lr": 3e-3, "max_train_windows": 400,
+    "cnn_lstm": {"epochs": 20, "patience": 4, "batch_size": 32, "lr": 3e-3, "max_train_windows": 320,
                  "predict_hop": 10},
     "mlp": {"epochs": 40, "patience": 5, "batch_size": 512},
     "rbf": {"kmeans_iters": 10},

@@ -320,7 +320,7 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
         if ha and hall:
             a, b = ha.metrics["elbow_rmse_deg"], hall.metrics["elbow_rmse_deg"]
             lines.append(f"- {ref}: Hybrid-all (human-avg + twins) / Human-Avg-Model RMSE = {b:.2f} / {a:.2f} = "
-                         f"**{b / a:.2f}** (below 1: synthetic data helps even when real data is plentiful)")
+                         f"**{b / a:.2f}** (below 1 would mean the twins help even when real data is plentiful)")
         sp, hy = by.get(("human-sparse", BEST_MODEL, ref)), by.get(("hybrid", BEST_MODEL, ref))
         if sp and hy:
             a, b = _per_key(sp.metrics, "elbow_rmse_deg"), _per_key(hy.metrics, "elbow_rmse_deg")

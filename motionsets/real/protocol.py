@@ -20,6 +20,11 @@ the subject means; recomputed by :func:`estimate_from_real`):
   :data:`ACROSS_ELBOW_DEG` = 7 deg;
 - the across target lies :data:`ACROSS_AZIMUTH_DEG` = 22 deg medial of the forward one (difference of the
   horizontal ab-adduction at the two targets, 9..28 deg across subjects).
+- the start *posture* (what the synthetic twins start from) is :data:`START_POSTURE_DEG`, the database's own
+  onset posture in the simulator's convention (medians of the subject means; :func:`estimate_start_posture`):
+  humerus flexed 44 deg, abducted 17 deg, unrotated, elbow 70 deg, forearm 28 deg pronated. The azimuth fit
+  above puts the start far more lateral (-55 deg, about 46 cm out) than these angles do; the twins use the
+  posture, and the fingertip's place follows from it by forward kinematics.
 The table height is not recorded: :func:`default_table_below_shoulder_m` estimates it from body height
 (seated acromion height 0.34 x H above a 0.45 m seat, a 0.74 m table), or pass your own.
 
@@ -42,16 +47,27 @@ __all__ = [
     "FORWARD_ELBOW_DEG",
     "START_AZIMUTH_DEG",
     "START_ELBOW_DEG",
+    "START_POSTURE_DEG",
     "ProtocolEstimates",
     "ProtocolTargets",
     "default_table_below_shoulder_m",
     "estimate_from_real",
+    "estimate_start_posture",
     "fit_start_azimuth",
     "protocol_targets",
     "targets_for_subject",
 ]
 
 START_ELBOW_DEG = 70.0
+#: The database's onset posture, simulator convention (motionsets-arm-v1), right arm, reach forward and across:
+#: medians over the 12 subjects of each subject's mean first sample (recomputed by estimate_start_posture).
+START_POSTURE_DEG = {
+    "shoulder_flexion_deg": 43.7,
+    "shoulder_abduction_deg": 17.0,
+    "shoulder_rotation_deg": -0.9,
+    "elbow_flexion_deg": 69.7,
+    "forearm_pronation_deg": 27.5,
+}
 START_AZIMUTH_DEG = -55.0
 FORWARD_ELBOW_DEG = 4.0
 ACROSS_ELBOW_DEG = 7.0
@@ -228,6 +244,27 @@ def estimate_from_real(episodes: Sequence, side: str = "right") -> ProtocolEstim
         across_azimuth_deg=round(float(np.median(diff)), 2),
         across_azimuth_range_deg=(round(float(diff.min()), 2), round(float(diff.max()), 2)),
     )
+
+
+def estimate_start_posture(episodes: Sequence, side: str = "right") -> dict[str, float]:
+    """:data:`START_POSTURE_DEG` recomputed from ``ue-adl`` episodes (in the database's convention, as the
+    importer keeps them): per subject the mean first sample of its reach_forward and reach_across trials of
+    ``side``, converted to the simulator's convention, then the median over subjects (deg, 1 decimal)."""
+    from motionsets.conventions import ue_adl_to_sim
+
+    names = list(START_POSTURE_DEG)
+    per: dict[str, list[list[float]]] = {}
+    for ep in episodes:
+        m = ep.meta
+        if m.side != side or m.task not in ("reach_forward", "reach_across"):
+            continue
+        first = {k: np.asarray(v)[:1] for k, v in ep.channels.items() if k.endswith("_deg")}
+        sim = ue_adl_to_sim(first)
+        per.setdefault(m.subject, []).append([float(sim[n][0]) for n in names])
+    if not per:
+        raise ValueError(f"no reach_forward or reach_across trial of side {side!r}")
+    med = np.median([np.mean(v, axis=0) for v in per.values()], axis=0)
+    return {n: round(float(v), 1) for n, v in zip(names, med, strict=True)}
 
 
 def fit_start_azimuth(

@@ -30,6 +30,23 @@ def test_layout_uses_the_subjects_measured_arm(real_dir):
     assert set(notes["pulled_in_m"]) == {"reach_forward", "reach_across"}
 
 
+def test_twins_start_from_the_databases_onset_posture_with_the_table_under_the_fingertip(real_dir):
+    from generators.arm import JOINT_NAMES
+    from generators.twins import TABLE_HEIGHT_M, start_fingertip_m
+    from motionsets.real.protocol import START_POSTURE_DEG
+
+    info = read_subjects(real_dir)["ADL003"]
+    layout, arm, notes = subject_layout(info)
+    posture = notes["start_posture_deg"]
+    assert posture[:5] == tuple(START_POSTURE_DEG[f"{j}_deg"] for j in JOINT_NAMES[:5]) and posture[5:] == (0, 0)
+    start = start_fingertip_m(arm, posture)
+    assert np.allclose(start, notes["start_m"], atol=1e-4)
+    assert (layout.centre_forward_m, layout.centre_left_m) == pytest.approx((start[0], start[1]))
+    # the fingertip rests on the table: shoulder height = table + the fingertip's depth below the shoulder
+    assert arm.shoulder_height_m == pytest.approx(TABLE_HEIGHT_M - start[2], abs=1e-3)
+    assert start[0] > 0.1 and abs(start[1]) < 0.25  # in front of the body, not far out to the side
+
+
 def test_twin_dataset_matches_the_real_protocol(real_dir, tmp_path):
     assert main(["--real-dir", str(real_dir), "--subjects", "ADL002", "--reps", "1", "--out", str(tmp_path)]) == 0
     twin = motionsets.load(twin_id("ADL002"), root=tmp_path)

@@ -61,3 +61,9 @@ def test_start_azimuth_constant_is_the_median_fit_of_the_real_database():
     fits = pr.fit_start_azimuth(result.episodes, result.subjects)
     assert len(fits) == 12
     assert np.median([az for az, _ in fits.values()]) == pytest.approx(pr.START_AZIMUTH_DEG, abs=1.5)
+
+
+@pytest.mark.skipif(real_ue_adl_dir() is None, reason="UE_ADLdatabase not present")
+def test_start_posture_constant_is_the_real_onset_posture():
+    est = pr.estimate_start_posture(ue_adl.import_ue_adl(real_ue_adl_dir()).episodes)
+    assert est == pytest.approx(pr.START_POSTURE_DEG, abs=0.15)
