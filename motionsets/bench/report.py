@@ -280,6 +280,16 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
                   "the opposite sign to every other subject; the importer negates them (its default, "
                   "`anomalies='correct'`) and the benchmark uses the corrected angles, keeping the subject in "
                   "training and test."), ""]
+    if data.twins:
+        versions = sorted({str(ref.version) for ref, _ in data.twins.values()})
+        lines += [(f"- Synthetic twins (`reaching-ue-adl-<subject>` @ {', '.join(versions)}, made by "
+                  "`python -m generators.twins`): the simulated arm with each subject's measured segment lengths, "
+                  "driven by the bundled SAC policy, reaching the protocol's forward and across targets in the "
+                  "subject's own mean movement time. What they take from the real data is the task, not a "
+                  "motion: segment lengths, movement times, the protocol's elbow angles at the targets and the "
+                  "across azimuth (medians of the 12 subjects), and, from version 1.1.0, the start posture "
+                  "(the median onset posture of the 12 subjects, the tested subject among them). No human "
+                  "angle trajectory is used; the DRL-Model never sees one."), ""]
     lines += ["| scenario | what | ", "| --- | --- |"]
     lines += [f"| {s} | {d} |" for s, d in SCENARIOS.items()]
     lines += ["", ("Human-Sparse mirrors the study's sparse model (targets 1,3,5,7 of 8): one subject, one trial of "
