@@ -289,7 +289,12 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
                   "motion: segment lengths, movement times, the protocol's elbow angles at the targets and the "
                   "across azimuth (medians of the 12 subjects), and, from version 1.1.0, the start posture "
                   "(the median onset posture of the 12 subjects, the tested subject among them). No human "
-                  "angle trajectory is used; the DRL-Model never sees one."), ""]
+                  "angle trajectory is used; the DRL-Model never sees one. In the simulator that start posture puts the "
+                  "fingertip about 0.6 m ahead of the shoulder and only a few cm below it (the estimated ue-adl-v1 "
+                  "convention, and a fixed simulated shoulder without trunk or scapula, are the likely reasons), so "
+                  "the twins' table lies near shoulder height and their fingertip path is shorter than the real "
+                  "one; they hold the forearm about 40 deg more pronated than people (the policy's palm-down "
+                  "reward term), which dominates their absolute-angle error."), ""]
     lines += ["| scenario | what | ", "| --- | --- |"]
     lines += [f"| {s} | {d} |" for s, d in SCENARIOS.items()]
     lines += ["", ("Human-Sparse mirrors the study's sparse model (targets 1,3,5,7 of 8): one subject, one trial of "
