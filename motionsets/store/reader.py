@@ -2,8 +2,10 @@
 
 from __future__ import annotations
 
+import json
 import os
 import re
+import warnings
 from pathlib import Path
 from typing import NamedTuple
 
@@ -110,7 +112,41 @@ def resolve(
             "$MOTIONSETS_DATA_ROOT to another root, or build it (e.g. python -m generators.reaching ...)."
         )
     found.sort(key=lambda p: parse_version(p.name))
-    return _pick(found, wanted, ref.dataset_id)
+    picked = _pick(found, wanted, ref.dataset_id)
+    if root is None:
+        _warn_if_shadowing(picked, releases_dir() / ref.dataset_id / picked.name)
+    return picked
+
+
+class ShadowedReleaseWarning(UserWarning):
+    """A dataset in the data root has the id and version of a shipped release but other data."""
+
+
+def _data_checksum(folder: Path) -> str | None:
+    """The recorded sha256 of a dataset's data file (its card and figures may differ with the same data)."""
+    try:
+        manifest = json.loads((folder / MANIFEST_FILENAME).read_text(encoding="utf-8"))
+        return manifest["files"][manifest["storage"]["data_file"]]["sha256"]
+    except (OSError, ValueError, KeyError, TypeError):
+        return None
+
+
+def _warn_if_shadowing(picked: Path, shipped: Path) -> None:
+    """Say so when ``picked`` (in the data root) hides a shipped release of the same id and version that holds
+    other data: e.g. ``python -m generators.reaching --height 0.9`` builds ``reaching-circle8-h0.90@1.0.0``
+    locally, which is not the shipped release of that name."""
+    if not (shipped / MANIFEST_FILENAME).is_file() or picked.resolve() == shipped.resolve():
+        return
+    if _data_checksum(picked) == _data_checksum(shipped):
+        return
+    warnings.warn(
+        f"{picked.parent.name}@{picked.name}: loading the copy in the data root ({picked}), which holds other "
+        f"data than the release of the same id and version shipped with the package ({shipped}); load the "
+        "shipped one with motionsets.load(path) or root=motionsets.paths.releases_dir(), or give your build "
+        "another version (--version)",
+        ShadowedReleaseWarning,
+        stacklevel=4,  # the caller of motionsets.load
+    )
 
 
 def _pick(versions: list[Path], wanted: str | None, what: str) -> Path:

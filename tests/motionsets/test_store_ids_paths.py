@@ -95,3 +95,23 @@ def test_a_folder_name_in_the_working_directory_is_a_path(make_dataset, monkeypa
     folder = make_dataset()
     monkeypatch.chdir(folder.parent)
     assert motionsets.load("1.0.0").path == Path("1.0.0")
+
+
+def test_a_local_build_that_differs_from_the_shipped_release_of_its_name_is_said(make_dataset, tiny_episodes,
+                                                                                 monkeypatch, tmp_path):
+    import warnings
+
+    shipped = tmp_path / "releases"
+    make_dataset(root=shipped, version="1.0.0")
+    monkeypatch.setattr(reader, "releases_dir", lambda: shipped)
+    make_dataset(version="1.0.0")  # the same inputs: the same bytes, nothing to say
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        assert motionsets.load("tiny").path == paths.data_root() / "tiny" / "1.0.0"
+    make_dataset(version="2.0.0", root=shipped)
+    make_dataset(version="2.0.0", episodes=tiny_episodes(seed=5))  # other data under the shipped id@version
+    with pytest.warns(reader.ShadowedReleaseWarning, match=r"tiny@2.0.0: loading the copy in the data root"):
+        assert motionsets.load("tiny").path == paths.data_root() / "tiny" / "2.0.0"
+    with warnings.catch_warnings():  # an explicit root or path is what the caller asked for
+        warnings.simplefilter("error")
+        assert motionsets.load("tiny", root=shipped).path == shipped / "tiny" / "2.0.0"
