@@ -81,9 +81,10 @@ def start_fingertip_m(arm: ArmGeometry, posture_deg: tuple[float, ...]) -> np.nd
     shoulder (m), by MuJoCo's forward kinematics of ``arm``."""
     model = build_model(arm)
     data = mujoco.MjData(model)
-    data.qpos[:] = np.radians(posture_deg)
+    index = ArmIndex(model)
+    data.qpos[index.qpos_adr] = np.radians(posture_deg)
     mujoco.mj_kinematics(model, data)
-    return fingertip_position(data, ArmIndex(model)).copy()
+    return fingertip_position(data, index).copy()
 
 
 def subject_layout(info: SubjectInfo) -> tuple[TargetLayout, ArmGeometry, dict]:

@@ -191,6 +191,8 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
     skipped: dict[str, str] = {}
     failed: dict[str, str] = {}
     memo: dict = {}  # (scenario, reference, model, settings, fold, seed) -> predictions, for combined models
+    # only the members of a combined model (the ensemble) need their predictions kept in memory or read back
+    members = {n for m in cfg.models for n, _ in MODELS[m].member_specs(cfg.settings(m))}
     if cfg.render_only:
         for path in sorted((out / RESULTS_DIR).glob("*.json")):
             rec = read_json_artifact(BenchmarkResult, path)
@@ -233,7 +235,7 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
                 if rec is not None:
                     results[name] = rec
                     log(f"reuse {name} (inputs unchanged)")
-                    if npz.is_file():
+                    if model in members and npz.is_file():
                         with np.load(npz) as arrays:
                             memo_from_cache(arrays, rec, cfg.settings(model), memo)
                     continue
@@ -244,7 +246,9 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
                     job = run_job(scenario, model, reference, fws, cfg.seeds, cfg.settings(model), data,
                                   {**job_cfg, "input_hash": digest, "data_checksums": checks,
                                    "sign_corrected": data.sign_corrected}, log=log,
-                                  workers=cfg.workers, memo=memo)
+                                  workers=cfg.workers,
+                                  memo=memo if model in members or MODELS[model].member_specs(cfg.settings(model))
+                                  else None)
                 except Exception as err:  # noqa: BLE001 - one failing job must not lose the others
                     failed[name] = f"{type(err).__name__}: {err}"
                     log(f"FAIL {name}: {failed[name]}")

@@ -241,6 +241,18 @@ def _table(by, ref: str) -> list[str]:
     return lines
 
 
+def _hop_note(cfg: Any) -> str:
+    """How the CNN-LSTM was scored, from the settings the records were made with."""
+    hop = int(cfg.settings("cnn_lstm").get("predict_hop", 1))
+    if hop == 1:
+        return ""
+    return (f" The CNN-LSTM is scored with a hop of {hop}: its network runs on one window every {hop} samples "
+            "and each sample's prediction is read at its own step inside that window, so it sees "
+            f"{cfg.window - hop + 1} to {cfg.window} samples (`bench/bench_cnn_lstm_scoring.py`, hop 10 on a "
+            "human-sparse fold: RMSE equal to 0.001 deg, predictions within 0.05 deg of the exact windowed ones, "
+            "10x less computation).")
+
+
 def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, str], failed: dict[str, str],
            data: BenchData, cfg: Any) -> Path:
     """Write ``<out>/README.md`` and ``<out>/figures/*.png``."""
@@ -260,11 +272,8 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
               f"reach_across from {n_sub} subject(s) ({', '.join(data.subjects)}), 100 Hz, onset to offset; "
               "angles converted to the simulator's convention (motionsets-arm-v1)."),
               (f"- Seeds: {cfg.seeds}; window {cfg.window} samples (0.5 s at 100 Hz) of the 3 shoulder angles -> the "
-              "2 elbow angles at the window's last sample; every sample of every test trial is scored. The "
-              "CNN-LSTM is scored with a hop of 10: its network runs on one window every 10 samples and each "
-              "sample's prediction is read at its own step inside that window, so it sees 41 to 50 samples "
-              "(measured on a human-sparse and a human-avg fold: RMSE equal to 0.001 deg, predictions within "
-              "0.05 deg of the exact windowed ones, 11x less computation)."),
+              "2 elbow angles at the window's last sample; every sample of every test trial is scored."
+              + _hop_note(cfg)),
               ("- RMSE is the mean of the per-joint RMSEs (elbow flexion, forearm pronation), averaged per test "
               "subject over seeds, then over subjects; ± is the std over subjects, (…) the std over seeds. "
               "r is Pearson's per joint. The reaching error is the distance between the fingertips computed "
