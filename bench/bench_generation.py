@@ -19,11 +19,11 @@ import torch
 
 from generators.arm import build_model
 from generators.envs.reaching_v0 import OBSERVATION_SIZE
-from generators.layouts import resolve_layout
 from generators.policy_io import DeterministicActor, load_policy
+from schemas.task import ReachingTask
 from generators.reaching import ReachingConfig, make_envs, split_movements
 from generators.rollout import rollout
-from generators.train import BUNDLED_POLICY
+from generators.policy_io import BUNDLED_POLICY
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.provenance import make_provenance
 from motionsets.store import write_dataset
@@ -48,9 +48,9 @@ def main() -> None:
     torch.set_num_threads(1)
     model, provenance = load_policy(args.policy, OBSERVATION_SIZE)
     policy = DeterministicActor(model)
-    layout = resolve_layout("circle8")
-    configs = [ReachingConfig(desk_height_m=h, reps=args.reps) for h in args.heights]
-    envs = [env for config in configs for env in make_envs(config, layout)]
+    configs = [ReachingConfig(task=ReachingTask(desk_height_m=h), reps=args.reps) for h in args.heights]
+    layout = configs[0].task.layout
+    envs = [env for config in configs for env in make_envs(config)]
     t0 = time.perf_counter()
     # one rollout over every env of the sweep: one policy query per control step for all of them
     records = rollout(policy, envs, seeds=list(range(len(envs))))
@@ -61,7 +61,7 @@ def main() -> None:
         for i, config in enumerate(configs):
             chunk = records[i * args.reps:(i + 1) * args.reps]
             episodes = [e for rep, r in enumerate(chunk) for e in split_movements(r, rep, layout)]
-            write_dataset(f"bench-h{config.desk_height_m:.2f}", "1.0.0", episodes, specs(SYNTHETIC_CHANNELS),
+            write_dataset(f"bench-h{config.task.desk_height_m:.2f}", "1.0.0", episodes, specs(SYNTHETIC_CHANNELS),
                           make_provenance("bench/bench_generation.py", config.model_dump(mode="json"), [0],
                                           policy=provenance), root=root, card=False)
     write_s = time.perf_counter() - t1

@@ -21,7 +21,7 @@ from generators.arm import JOINT_NAMES
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.policy_io import load_policy
 from generators.rollout import EpisodeRecord, rollout
-from generators.train import BUNDLED_POLICY
+from generators.policy_io import BUNDLED_POLICY
 from generators.trajectory import PHASE_HOLD, PHASE_OUT
 from motionsets.kinematics import log_dimensionless_jerk, minimum_jerk, sparc, speed
 

@@ -18,7 +18,7 @@ from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.ik_controller import IKController
 from generators.policy_io import load_policy
 from generators.rollout import rollout, tracking_summary
-from generators.train import BUNDLED_POLICY
+from generators.policy_io import BUNDLED_POLICY
 
 HEIGHTS = (0.75, 0.9, 1.05)
 

@@ -8,6 +8,7 @@ from pathlib import Path
 from pydantic import ValidationError
 
 from schemas.layout import TargetLayout
+from schemas import MotionsetsError
 
 BUILTIN_LAYOUTS = {
     "circle8": lambda: TargetLayout.circle(8, 0.5),
@@ -15,7 +16,7 @@ BUILTIN_LAYOUTS = {
 }
 
 
-class LayoutError(ValueError):
+class LayoutError(MotionsetsError, ValueError):
     """An unknown layout name or an invalid layout file."""
 
 
@@ -30,9 +31,14 @@ def resolve_layout(layout: str | Path | TargetLayout) -> TargetLayout:
         body = text[len("circle") :]
         count, _, diameter = body.partition("-d")
         try:
-            return TargetLayout.circle(int(count), float(diameter) if diameter else 0.5)
+            n_targets, diameter_m = int(count), float(diameter) if diameter else 0.5
         except ValueError:
-            pass
+            n_targets = None
+        if n_targets is not None:
+            try:
+                return TargetLayout.circle(n_targets, diameter_m)
+            except ValueError as error:
+                raise LayoutError(f"layout {text!r}: {error}") from None
     path = Path(text)
     if path.suffix == ".json":
         if not path.is_file():

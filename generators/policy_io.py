@@ -9,11 +9,20 @@ from pathlib import Path
 import numpy as np
 from pydantic import ValidationError
 
-from motionsets.store import sha256_file
+from motionsets.store import MotionsetsError, sha256_file
 from schemas.policy import PolicyProvenance
 
 
-class PolicyError(ValueError):
+#: The policy every generator uses unless told otherwise, shipped in the package, and its provenance.
+POLICY_DIR = Path(__file__).parent / "policies"
+BUNDLED_POLICY = POLICY_DIR / "reaching_sac_v0.zip"
+BUNDLED_PROVENANCE = POLICY_DIR / "reaching_sac_v0.provenance.json"
+#: Torch threads of a rollout's policy call: a batch of a few dozen observations gains nothing from more, and
+#: more threads spin against any other job on the machine (the main command took 26 s instead of 9 s beside one).
+ROLLOUT_TORCH_THREADS = 1
+
+
+class PolicyError(MotionsetsError, ValueError):
     """A policy file that cannot be used."""
 
 
@@ -63,9 +72,10 @@ class DeterministicActor:
     """``predict(obs_batch)`` of a SAC model's actor without SB3's per-call checks: the same actions, less
     overhead per control step (it matters when a rollout queries the policy 100 times per simulated second)."""
 
-    def __init__(self, model):
+    def __init__(self, model, torch_threads: int = ROLLOUT_TORCH_THREADS):
         import torch
 
+        torch.set_num_threads(torch_threads)
         self._torch = torch
         self.actor = model.actor
         self.actor.set_training_mode(False)

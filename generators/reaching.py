@@ -1,15 +1,17 @@
 """Build a synthetic reaching dataset: roll the policy out, record at 100 Hz, write a versioned dataset.
 
     python -m generators.reaching --height 0.9 [--layout circle8] [--reps 4] [--arm FILE|H,M] [--seed 0]
-                                  [--out DIR] [--policy FILE | --train-steps N] [--version 1.0.0]
+                                  [--out DIR] [--policy FILE | --train-steps N] [--version 2.0.0]
 
-Uses the package's bundled policy unless ``--policy`` or ``--train-steps`` says otherwise.
+Uses the package's bundled policy unless ``--policy`` or ``--train-steps`` says otherwise. Every check that can
+fail (the values, reachability, the layout's size, the id, the version, an existing id, a writable data root, the
+policy file's presence) runs before the rollout: a mistake exits 2 within a second, with one message, having
+written nothing.
 """
 
 from __future__ import annotations
 
 import argparse
-import hashlib
 import json
 import logging
 import sys
@@ -17,42 +19,62 @@ import time
 from pathlib import Path
 
 import numpy as np
-from pydantic import BaseModel, ConfigDict, Field, ValidationError
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
-from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
-from generators.layouts import LayoutError, resolve_layout
-from generators.policy_io import DeterministicActor, PolicyError, load_policy
-from generators.rollout import EpisodeRecord, rollout, tracking_summary
-from generators.train import BUNDLED_POLICY
-from generators.train import run as train_policy
-from generators.trajectory import UnreachableLayoutError, check_reachable, reachable_desk_heights
+from generators.layouts import resolve_layout
+from generators.policy_io import BUNDLED_POLICY
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
+from motionsets.commands import command_line
 from motionsets.episode import Episode
+from motionsets.ids import parse_dataset_id, parse_version
 from motionsets.provenance import make_provenance
-from motionsets.store import DatasetExistsError, write_dataset
-from schemas import EpisodeMeta
+from motionsets.store import check_publishable, write_dataset
+from motionsets.threads import limit_threads
+from schemas import ArtifactValidationError, EpisodeMeta, MotionsetsError
 from schemas.layout import ArmGeometry, TargetLayout, Timing
 from schemas.policy import TrainConfig
+from schemas.task import ReachingTask
 
 log = logging.getLogger("generators.reaching")
 
+PROG = "generators.reaching"
+#: The version the main command publishes by default: that of the releases shipped in the package, which it
+#: rebuilds byte for byte (``python -m generators.release --check``). Bump it with every change of the data.
+DATASET_VERSION = "2.0.0"
+
 
 class ReachingConfig(BaseModel):
-    """What ``python -m generators.reaching`` builds. Field descriptions are the CLI help."""
+    """What ``python -m generators.reaching`` builds: parsed once, from the command line, then trusted."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    desk_height_m: float = Field(0.9, description="desk height above the floor (m)")
-    layout: str = Field("circle8", description="circle8, circle<N>, circle<N>-d<diameter>, or a layout JSON file")
+    task: ReachingTask = Field(default_factory=ReachingTask)
     reps: int = Field(4, ge=1, le=100, description="repetitions of the whole layout")
-    arm: ArmGeometry = Field(default_factory=ArmGeometry)
-    timing: Timing = Field(default_factory=Timing)
-    seed: int = Field(0, ge=0, description="seeds the small initial-posture noise of each repetition")
+    seed: int = Field(0, ge=0, le=2**20, description="seeds the small initial-posture noise of each repetition")
     initial_noise_rad: float = Field(0.02, ge=0.0, le=0.2)
     policy: str | None = Field(None, description="policy zip (default: the bundled policy)")
     train_steps: int | None = Field(None, ge=1, description="train a fresh policy for this many steps first")
-    version: str = Field("1.0.0", description="semantic version of the dataset to write")
+    version: str = Field(DATASET_VERSION, description="semantic version of the dataset to write")
     dataset_id: str | None = Field(None, description="default: reaching-<layout>-h<height>[-arm<hash>]")
+
+    @field_validator("version")
+    @classmethod
+    def _semver(cls, version: str) -> str:
+        parse_version(version)  # its ValueError says what a version looks like
+        return version
+
+    @field_validator("dataset_id")
+    @classmethod
+    def _id(cls, dataset_id: str | None) -> str | None:
+        return None if dataset_id is None else parse_dataset_id(dataset_id)
+
+    @property
+    def resolved_dataset_id(self) -> str:
+        return self.dataset_id or self.task.dataset_id()
+
+    @property
+    def seeds(self) -> list[int]:
+        return [self.seed * 1000 + rep for rep in range(self.reps)]
 
 
 def parse_arm(text: str | None) -> ArmGeometry:
@@ -71,24 +93,14 @@ def parse_arm(text: str | None) -> ArmGeometry:
     return ArmGeometry.model_validate(json.loads(path.read_text()))
 
 
-def default_dataset_id(layout: TargetLayout, config: ReachingConfig) -> str:
-    dataset_id = f"reaching-{layout.name}-h{config.desk_height_m:.2f}"
-    if config.arm != ArmGeometry():
-        digest = hashlib.sha256(config.arm.model_dump_json().encode()).hexdigest()[:6]
-        dataset_id += f"-arm{digest}"
-    return dataset_id
+def make_envs(config: ReachingConfig) -> list:
+    from generators.envs.reaching_v0 import ReachingEnv
+
+    return [ReachingEnv.from_task(config.task, initial_noise_rad=config.initial_noise_rad) for _ in range(config.reps)]
 
 
-def make_envs(config: ReachingConfig, layout: TargetLayout) -> list[ReachingEnv]:
-    return [
-        ReachingEnv(layout=layout, desk_height_m=config.desk_height_m, arm=config.arm, timing=config.timing,
-                    initial_noise_rad=config.initial_noise_rad)
-        for _ in range(config.reps)
-    ]
-
-
-def split_movements(record: EpisodeRecord, rep: int, layout: TargetLayout) -> list[Episode]:
-    """One dataset episode per centre-out-centre movement (pause, out, hold, back)."""
+def split_movements(record, rep: int, layout: TargetLayout) -> list[Episode]:
+    """One dataset episode per centre-out-centre movement (pause, out, hold, back) of a rollout's record."""
     episodes = []
     for movement in np.unique(record.movement_index):
         rows = record.movement_index == movement
@@ -112,57 +124,56 @@ def split_movements(record: EpisodeRecord, rep: int, layout: TargetLayout) -> li
     return episodes
 
 
-def validate(config: ReachingConfig) -> TargetLayout:
-    """Everything that can be checked before any work; raises ValueError with what is allowed."""
-    layout = resolve_layout(config.layout)
-    try:
-        check_reachable(layout, config.desk_height_m, config.arm)
-    except UnreachableLayoutError as error:
-        low, high = reachable_desk_heights(layout, config.arm)
-        raise UnreachableLayoutError(f"{error}. Reachable desk heights for this layout and arm: "
-                                     f"{low:.2f} m to {high:.2f} m") from None
-    return layout
+def preflight(config: ReachingConfig, out: Path | None) -> Path:
+    """What the parsed config cannot say by itself, checked before any work: where the dataset goes (a valid,
+    unused id and version in a writable root) and that the policy file exists. Returns the dataset's folder."""
+    folder = check_publishable(config.resolved_dataset_id, config.version, out)
+    if config.train_steps is None and config.policy is not None and not Path(config.policy).is_file():
+        raise ValueError(f"--policy {config.policy}: no such file")
+    return folder
 
 
 def run(config: ReachingConfig, out: Path | None = None, command: str | None = None) -> Path:
-    """Build the dataset and return its folder."""
+    """Build the dataset of a parsed config and return its folder."""
+    # imported here, not at the top: they load mujoco and torch (seconds), which a mistyped option need not wait for
+    from generators.policy_io import DeterministicActor, load_policy
+    from generators.rollout import rollout, tracking_summary
+
     started = time.perf_counter()
-    layout = validate(config)
-    dataset_id = config.dataset_id or default_dataset_id(layout, config)
+    preflight(config, out)
     if config.train_steps is not None:
+        from generators.train import run as train_policy
+
         policy_path = train_policy(TrainConfig(total_steps=config.train_steps, seed=config.seed),
-                            (out or Path("runs")) / f"policy-{config.train_steps}", progress_bar=True)
+                                   (out or Path("runs")) / f"policy-{config.train_steps}", progress_bar=True)
     else:
         policy_path = Path(config.policy) if config.policy else BUNDLED_POLICY
-    policy, policy_provenance = load_policy(policy_path, expected_observation_size=OBSERVATION_SIZE)
+    from generators.envs.reaching_v0 import OBSERVATION_SIZE
 
-    envs = make_envs(config, layout)
-    seeds = [config.seed * 1000 + rep for rep in range(config.reps)]
-    records = rollout(DeterministicActor(policy), envs, seeds=seeds)
-    episodes = [ep for rep, record in enumerate(records) for ep in split_movements(record, rep, layout)]
+    policy, policy_provenance = load_policy(policy_path, expected_observation_size=OBSERVATION_SIZE)
+    task = config.task
+    records = rollout(DeterministicActor(policy), make_envs(config), seeds=config.seeds)
+    episodes = [ep for rep, record in enumerate(records) for ep in split_movements(record, rep, task.layout)]
     summary = tracking_summary(records)
 
     provenance = make_provenance(
-        command=command or "python -m generators.reaching " + " ".join(sys.argv[1:]),
+        command=command or command_line(PROG, {"--height": f"{task.desk_height_m:.2f}"}),
         config=config.model_dump(mode="json"),
-        seeds=seeds,
+        seeds=config.seeds,
         policy=policy_provenance,
     )
     path = write_dataset(
-        dataset_id=dataset_id,
+        dataset_id=config.resolved_dataset_id,
         version=config.version,
         episodes=episodes,
         channels=specs(SYNTHETIC_CHANNELS),
         provenance=provenance,
         variation={
-            "desk_height_m": config.desk_height_m,
-            "layout": layout.model_dump(mode="json"),
-            "arm": config.arm.model_dump(mode="json"),
-            "timing": config.timing.model_dump(mode="json"),
+            **task.model_dump(mode="json"),
             "tracking": {k: round(v, 4) for k, v in summary.items() if k != "per_target_mean_error_cm"},
         },
         description=(
-            f"Synthetic right-arm reaching, layout {layout.name} at a {config.desk_height_m:.2f} m desk, "
+            f"Synthetic right-arm reaching, layout {task.layout.name} at a {task.desk_height_m:.2f} m desk, "
             f"{config.reps} repetitions, rolled out deterministically from a SAC policy in MuJoCo at 100 Hz."
         ),
         license="MIT",
@@ -184,11 +195,13 @@ def print_summary(path: Path, summary: dict, n_episodes: int, n_frames: int, sec
 
 def build_parser() -> argparse.ArgumentParser:
     fields = ReachingConfig.model_fields
-    parser = argparse.ArgumentParser(prog="python -m generators.reaching", description=__doc__,
+    task_fields = ReachingTask.model_fields
+    parser = argparse.ArgumentParser(prog=f"python -m {PROG}", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--height", type=float, default=fields["desk_height_m"].default,
-                        help=fields["desk_height_m"].description)
-    parser.add_argument("--layout", default=fields["layout"].default, help=fields["layout"].description)
+    parser.add_argument("--height", type=float, default=task_fields["desk_height_m"].default,
+                        help=task_fields["desk_height_m"].description)
+    parser.add_argument("--layout", default="circle8",
+                        help="circle8, circle<N>, circle<N>-d<diameter>, or a layout JSON file")
     parser.add_argument("--reps", type=int, default=fields["reps"].default, help=fields["reps"].description)
     parser.add_argument("--arm", help="HEIGHT_M,MASS_KG (Winter proportions) or an ArmGeometry JSON file")
     parser.add_argument("--seed", type=int, default=fields["seed"].default, help=fields["seed"].description)
@@ -200,18 +213,53 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def parse_config(args: argparse.Namespace) -> ReachingConfig:
+    """The command line as a config; raises :class:`schemas.ArtifactValidationError` listing every problem."""
+    try:
+        return ReachingConfig.model_validate(
+            {
+                "task": {
+                    "desk_height_m": args.height,
+                    "layout": resolve_layout(args.layout),
+                    "arm": parse_arm(args.arm),
+                    "timing": Timing(),
+                },
+                "reps": args.reps,
+                "seed": args.seed,
+                "policy": args.policy,
+                "train_steps": args.train_steps,
+                "version": args.version,
+                "dataset_id": args.dataset_id,
+            }
+        )
+    except ValidationError as error:
+        raise ArtifactValidationError.from_pydantic(error, "the command line", "ReachingConfig") from None
+
+
+def command_of(args: argparse.Namespace) -> str:
+    """The command that remakes this dataset: the options given, in a canonical form (``--out`` left out)."""
+    parser = build_parser()
+    given = {
+        "--layout": args.layout, "--reps": args.reps, "--arm": args.arm, "--seed": args.seed,
+        "--policy": args.policy, "--train-steps": args.train_steps, "--version": args.version,
+        "--dataset-id": args.dataset_id,
+    }
+    options = {"--height": f"{args.height:.2f}"}
+    options |= {flag: value for flag, value in given.items()
+                if value != parser.get_default(flag.removeprefix("--").replace("-", "_"))}
+    return command_line(PROG, options)
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(message)s")
+    limit_threads()
     try:
-        config = ReachingConfig(
-            desk_height_m=args.height, layout=args.layout, reps=args.reps, arm=parse_arm(args.arm),
-            seed=args.seed, policy=args.policy, train_steps=args.train_steps, version=args.version,
-            dataset_id=args.dataset_id,
-        )
+        config = parse_config(args)
+        preflight(config, args.out)
         log.info("config: %s", config.model_dump_json())
-        run(config, out=args.out)
-    except (ValidationError, ValueError, LayoutError, PolicyError, DatasetExistsError) as error:
+        run(config, out=args.out, command=command_of(args))
+    except (MotionsetsError, ValueError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2
     return 0

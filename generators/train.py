@@ -29,15 +29,13 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 
 from generators.envs.reaching_v0 import ReachingEnv
 from generators.rollout import rollout, tracking_summary
+from generators.policy_io import BUNDLED_POLICY, BUNDLED_PROVENANCE, POLICY_DIR
 from motionsets.store import sha256_file
 from schemas.layout import ArmGeometry
 from schemas.policy import PolicyProvenance, TrainConfig
 
 log = logging.getLogger(__name__)
 
-POLICY_DIR = Path(__file__).parent / "policies"
-BUNDLED_POLICY = POLICY_DIR / "reaching_sac_v0.zip"
-BUNDLED_PROVENANCE = POLICY_DIR / "reaching_sac_v0.provenance.json"
 
 
 def make_training_env(config: TrainConfig, rank: int) -> ReachingEnv:

@@ -9,18 +9,15 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from schemas import MotionsetsError
 from schemas.layout import ArmGeometry, TargetLayout, Timing
+from schemas.task import describe_heights, layout_points_m, reach_problems
+from schemas.task import reachable_desk_heights as reachable_intervals
 
-PHASE_PAUSE, PHASE_OUT, PHASE_BACK, PHASE_HOLD = 0, 1, 2, 3
-PHASE_NAMES = {PHASE_PAUSE: "pause", PHASE_OUT: "out", PHASE_HOLD: "hold", PHASE_BACK: "back"}
-
-#: Fraction of the straight-arm reach the moving point may ask for (a fully straight arm is singular).
-MAX_REACH_FRACTION = 0.97
-#: Closest the point may come to the shoulder joint centre, metres.
-MIN_DISTANCE_M = 0.15
+from motionsets.channels import PHASE_BACK, PHASE_HOLD, PHASE_OUT, PHASE_PAUSE
 
 
-class UnreachableLayoutError(ValueError):
+class UnreachableLayoutError(MotionsetsError, ValueError):
     """The layout at this desk height asks the arm for a point it cannot reach."""
 
 
@@ -31,50 +28,31 @@ def minimum_jerk_fraction(s: np.ndarray) -> np.ndarray:
 
 
 def centre_position(layout: TargetLayout, desk_height_m: float, geometry: ArmGeometry) -> np.ndarray:
-    return np.array(
-        [
-            layout.centre_forward_m,
-            layout.centre_left_m,
-            desk_height_m + layout.centre_above_desk_m - geometry.shoulder_height_m,
-        ]
-    )
+    return np.array(layout_points_m(layout, desk_height_m, geometry)[0])
 
 
 def target_positions(layout: TargetLayout, desk_height_m: float, geometry: ArmGeometry) -> dict[int, np.ndarray]:
-    centre = centre_position(layout, desk_height_m, geometry)
-    return {t.id: centre + np.asarray(t.offset_m) for t in layout.targets}
+    points = layout_points_m(layout, desk_height_m, geometry)
+    return {t.id: np.array(points[t.id]) for t in layout.targets}
 
 
-def reachable_desk_heights(layout: TargetLayout, geometry: ArmGeometry, step_m: float = 0.01) -> tuple[float, float]:
-    """The interval of desk heights at which every point of the layout is reachable (empty: (nan, nan))."""
-    heights = np.arange(0.3, 1.8, step_m)
-    ok = []
-    for h in heights:
-        try:
-            check_reachable(layout, float(h), geometry)
-            ok.append(h)
-        except UnreachableLayoutError:
-            pass
-    if not ok:
+def reachable_desk_heights(layout: TargetLayout, geometry: ArmGeometry) -> tuple[float, float]:
+    """The lowest and highest desk height at which every point of the layout is reachable ((nan, nan): none).
+    The heights between may not all be reachable: :func:`schemas.task.reachable_desk_heights` gives the set."""
+    intervals = reachable_intervals(layout, geometry)
+    if not intervals:
         return (float("nan"), float("nan"))
-    return (round(float(min(ok)), 2), round(float(max(ok)), 2))
+    return (intervals[0][0], intervals[-1][1])
 
 
 def check_reachable(layout: TargetLayout, desk_height_m: float, geometry: ArmGeometry) -> None:
-    points = {0: centre_position(layout, desk_height_m, geometry)}
-    points.update(target_positions(layout, desk_height_m, geometry))
-    limit = MAX_REACH_FRACTION * geometry.reach_m
-    problems = []
-    for target_id, point in points.items():
-        distance = float(np.linalg.norm(point))
-        name = "the centre" if target_id == 0 else f"target {target_id}"
-        if distance > limit:
-            problems.append(f"{name} is {distance:.3f} m from the shoulder, beyond the reach {limit:.3f} m")
-        elif distance < MIN_DISTANCE_M:
-            problems.append(f"{name} is {distance:.3f} m from the shoulder, closer than {MIN_DISTANCE_M} m")
+    """Raise :class:`UnreachableLayoutError` naming every point out of reach and the heights that would do."""
+    problems = reach_problems(layout, desk_height_m, geometry)
     if problems:
         raise UnreachableLayoutError(
             f"layout {layout.name!r} at desk height {desk_height_m:.2f} m: " + "; ".join(problems)
+            + f". Reachable desk heights for this layout and arm: "
+            f"{describe_heights(reachable_intervals(layout, geometry))}"
         )
 
 
@@ -106,8 +84,8 @@ def build_schedule(
     target_order: list[int] | None = None,
     dt: float = 0.01,
 ) -> Schedule:
-    """Centre-out-centre through ``target_order`` (default: every target once, in id order)."""
-    check_reachable(layout, desk_height_m, geometry)
+    """Centre-out-centre through ``target_order`` (default: every target once, in id order). The caller has
+    checked that the layout is reachable (a parsed :class:`schemas.task.ReachingTask`, or the env's sampling)."""
     centre = centre_position(layout, desk_height_m, geometry)
     targets = target_positions(layout, desk_height_m, geometry)
     order = [t.id for t in layout.targets] if target_order is None else list(target_order)

@@ -32,7 +32,7 @@ from generators.arm import JOINT_NAMES, ArmIndex, build_model, fingertip_positio
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.policy_io import DeterministicActor, load_policy
 from generators.rollout import EpisodeRecord, rollout
-from generators.train import BUNDLED_POLICY
+from generators.policy_io import BUNDLED_POLICY
 from generators.trajectory import PHASE_OUT
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.episode import Episode

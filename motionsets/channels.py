@@ -15,6 +15,8 @@ from schemas import ChannelSpec
 
 #: Name of the joint-angle convention every angle channel follows (written into each manifest).
 ANGLE_CONVENTION = "motionsets-arm-v1"
+#: Name of the convention of the UE_ADLdatabase's angle files, as estimated by ``motionsets.conventions``.
+UE_ADL_CONVENTION = "ue-adl-v1"
 #: Convention of the position channels.
 POSITION_CONVENTION = "shoulder-centred thorax frame: x forward, y left, z up (m)"
 
@@ -45,7 +47,15 @@ COMMON_CHANNELS: tuple[str, ...] = (TIME,) + JOINT_ANGLE_CHANNELS
 SYNTHETIC_EXTRA_CHANNELS: tuple[str, ...] = (FINGERTIP_POS, POINT_POS, TARGET_ID, PHASE, ACTION)
 SYNTHETIC_CHANNELS: tuple[str, ...] = COMMON_CHANNELS + SYNTHETIC_EXTRA_CHANNELS
 
-PHASE_NAMES: dict[int, str] = {0: "pause", 1: "out", 2: "back"}
+#: Codes of the ``phase`` channel: what the moving point does in that frame. The channel's description is made
+#: from this table, and a test checks that every code a generator writes is in it.
+PHASE_PAUSE, PHASE_OUT, PHASE_BACK, PHASE_HOLD = 0, 1, 2, 3
+PHASE_NAMES: dict[int, str] = {
+    PHASE_PAUSE: "pause at the centre",
+    PHASE_OUT: "out to the target",
+    PHASE_BACK: "back to the centre",
+    PHASE_HOLD: "hold at the target",
+}
 
 
 def _angle(name: str, what: str) -> ChannelSpec:
@@ -79,7 +89,12 @@ STANDARD_CHANNELS: dict[str, ChannelSpec] = {
             convention=POSITION_CONVENTION,
         ),
         ChannelSpec(name=TARGET_ID, unit="1", dtype="int64", description="target being reached, 0 = centre"),
-        ChannelSpec(name=PHASE, unit="1", dtype="int64", description="0 pause, 1 out, 2 back"),
+        ChannelSpec(
+            name=PHASE,
+            unit="1",
+            dtype="int64",
+            description=", ".join(f"{code} {name}" for code, name in sorted(PHASE_NAMES.items())),
+        ),
         ChannelSpec(
             name=ACTION,
             unit="1",

@@ -56,6 +56,8 @@ from collections.abc import Mapping
 import numpy as np
 from scipy.spatial.transform import Rotation
 
+from motionsets.channels import ANGLE_CONVENTION, JOINT_ANGLE_CHANNELS, UE_ADL_CONVENTION
+
 __all__ = [
     "ANGLE_CHANNELS",
     "SIM_CONVENTION",
@@ -77,19 +79,9 @@ __all__ = [
     "ue_adl_to_sim",
 ]
 
-SIM_CONVENTION = "motionsets-arm-v1"
-UE_ADL_CONVENTION = "ue-adl-v1"
-
-#: The seven angle channels, in chain order (names are the contract of ``motionsets.channels``).
-ANGLE_CHANNELS: tuple[str, ...] = (
-    "shoulder_flexion_deg",
-    "shoulder_abduction_deg",
-    "shoulder_rotation_deg",
-    "elbow_flexion_deg",
-    "forearm_pronation_deg",
-    "wrist_flexion_deg",
-    "wrist_deviation_deg",
-)
+#: The convention names and the seven angle channels in chain order: the contract of ``motionsets.channels``.
+SIM_CONVENTION = ANGLE_CONVENTION
+ANGLE_CHANNELS = JOINT_ANGLE_CHANNELS
 
 SHOULDER_AXES = ("-y", "-x", "+z")
 ELBOW_AXES = ("-y", "+x", "+z")  # flexion, carrying angle (varus-valgus, 0 for the hinge arm), pronation

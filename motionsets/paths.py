@@ -15,6 +15,8 @@ from __future__ import annotations
 import os
 from pathlib import Path
 
+from schemas import MotionsetsError
+
 DATA_ROOT_ENV = "MOTIONSETS_DATA_ROOT"
 CACHE_DIR_ENV = "MOTIONSETS_CACHE_DIR"
 UE_ADL_DIR_ENV = "MOTIONSETS_UE_ADL_DIR"
@@ -38,7 +40,7 @@ TMP_PREFIX = ".tmp-"
 REPO_ROOT = Path(__file__).resolve().parent.parent
 
 
-class RealDataNotFoundError(FileNotFoundError):
+class RealDataNotFoundError(MotionsetsError, FileNotFoundError):
     """The UE_ADLdatabase is not where motionsets looks for it."""
 
 

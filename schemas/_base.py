@@ -36,7 +36,12 @@ EPISODE_ID_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,127}$"
 CHANNEL_NAME_PATTERN = r"^[a-z][a-z0-9_]{0,63}$"
 
 
-class ArtifactError(ValueError):
+class MotionsetsError(Exception):
+    """Base of every error of the package's own (schemas, motionsets, generators): a user's mistake or a bad file,
+    said in one message that names what to do. Commands print it without a traceback and exit 2."""
+
+
+class ArtifactError(MotionsetsError, ValueError):
     """Base of the errors raised when reading an artifact."""
 
 

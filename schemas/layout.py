@@ -25,8 +25,14 @@ DEFAULT_BODY_HEIGHT_M = 1.75
 DEFAULT_BODY_MASS_KG = 75.0
 
 
+#: Most targets one layout may hold: a layout is visited target by target (2.7 s each at the default timing), so
+#: a layout of 100,000 targets would run for days; a user asking for one has mistyped.
+MAX_TARGETS = 64
+
+
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", frozen=True)
+    # NaN and inf are refused when a value is parsed: a NaN desk height would otherwise pass every bound check
+    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
 
 class ArmGeometry(_Strict):
@@ -84,7 +90,7 @@ class TargetLayout(_Strict):
     centre_forward_m: float = Field(0.32, ge=0.0, le=1.0)
     centre_left_m: float = Field(0.0, ge=-1.0, le=1.0)
     centre_above_desk_m: float = Field(0.0, ge=0.0, le=0.5, description="fingertip height above the desk")
-    targets: tuple[Target, ...] = Field(min_length=1)
+    targets: tuple[Target, ...] = Field(min_length=1, max_length=MAX_TARGETS)
 
     @model_validator(mode="after")
     def _unique_ids(self) -> TargetLayout:
@@ -110,8 +116,8 @@ class TargetLayout(_Strict):
         nearest the body and 7 is to the right. Odd ids are then the four on the body's axes, even ids the
         diagonals.
         """
-        if n_targets < 1:
-            raise ValueError(f"n_targets must be >= 1, got {n_targets}")
+        if not 1 <= n_targets <= MAX_TARGETS:
+            raise ValueError(f"a circle holds 1 to {MAX_TARGETS} targets, not {n_targets}")
         radius = diameter_m / 2.0
         targets = []
         for i in range(n_targets):

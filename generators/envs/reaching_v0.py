@@ -20,9 +20,9 @@ from generators.arm import (
     solve_ik,
 )
 from generators.layouts import resolve_layout
-from generators.trajectory import Schedule, UnreachableLayoutError, build_schedule, check_reachable
+from generators.trajectory import Schedule, build_schedule
 from schemas.layout import ArmGeometry, RewardWeights, Target, TargetLayout, Timing
-from schemas.task import TaskVariation
+from schemas.task import ReachingTask, TaskVariation, reach_problems
 
 OBSERVATION_SIZE = 42
 LOOKAHEAD_S = (0.1, 0.2)
@@ -88,6 +88,9 @@ class ReachingEnv(gym.Env):
     once) and is truncated when the schedule ends; it never terminates. At reset the arm starts at an inverse
     kinematics posture with the fingertip on the centre (seeded with ``start_posture_deg`` when given).
 
+    Build it from a parsed :class:`schemas.task.ReachingTask` with :meth:`from_task`, or from the keyword
+    arguments ``layout``, ``desk_height_m``, ``arm`` and ``timing`` (parsed into one here).
+
     ## Version history
     v0: first version.
     """
@@ -108,11 +111,22 @@ class ReachingEnv(gym.Env):
         initial_noise_rad: float = 0.0,
         start_posture_deg: tuple[float, ...] | None = None,
         render_mode: str | None = None,
+        *,
+        task: ReachingTask | None = None,
     ):
-        self.base_layout = resolve_layout(layout)
-        self.base_desk_height_m = float(desk_height_m)
-        self.base_arm = arm or ArmGeometry()
-        self.base_timing = timing or Timing()
+        # the task is parsed (bounds, finite values, reachability) once, here, unless it comes parsed
+        if task is None:
+            task = ReachingTask(
+                layout=resolve_layout(layout),
+                desk_height_m=desk_height_m,
+                arm=arm or ArmGeometry(),
+                timing=timing or Timing(),
+            )
+        self.task = task
+        self.base_layout = task.layout
+        self.base_desk_height_m = task.desk_height_m
+        self.base_arm = task.arm
+        self.base_timing = task.timing
         self.reward_weights = reward_weights or RewardWeights()
         self.target_order = target_order
         self.variation = variation
@@ -123,8 +137,6 @@ class ReachingEnv(gym.Env):
         # (e.g. the UE_ADL protocol's start posture) keeps the solution human-like
         self.start_posture_rad = None if start_posture_deg is None else np.radians(np.asarray(start_posture_deg))
         self.render_mode = render_mode
-        # fail now, not at the first reset, for a layout the arm cannot reach
-        check_reachable(self.base_layout, self.base_desk_height_m, self.base_arm)
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(JOINT_NAMES),), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, shape=(OBSERVATION_SIZE,), dtype=np.float64)
@@ -138,6 +150,11 @@ class ReachingEnv(gym.Env):
         self.desk_height_m = self.base_desk_height_m
         self.timing = self.base_timing
         self.schedule: Schedule | None = None
+
+    @classmethod
+    def from_task(cls, task: ReachingTask, **kwargs) -> ReachingEnv:
+        """The env of a parsed task (the main command's, a twin's); ``kwargs`` are the other keyword arguments."""
+        return cls(task=task, **kwargs)
 
     # -- set-up ---------------------------------------------------------------------------------------------
     def _load_arm(self, geometry: ArmGeometry) -> None:
@@ -183,9 +200,7 @@ class ReachingEnv(gym.Env):
                     centre_left_m=float(rng.uniform(*v.centre_left_m)),
                     first_angle_deg=float(rng.uniform(0, 360)),
                 )
-            try:
-                check_reachable(layout, height, arm)
-            except UnreachableLayoutError:
+            if reach_problems(layout, height, arm):
                 continue
             ids = [t.id for t in layout.targets]
             order = [int(i) for i in rng.choice(ids, size=v.targets_per_episode, replace=True)]

@@ -20,13 +20,14 @@ from motionsets.channels import (
     TIME,
 )
 from motionsets.paths import TMP_PREFIX
+from schemas import MotionsetsError
 
 
-class ExportError(ValueError):
+class ExportError(MotionsetsError, ValueError):
     """An export cannot be made (unknown format, missing library, data the format cannot hold)."""
 
 
-class ExportExistsError(FileExistsError):
+class ExportExistsError(MotionsetsError, FileExistsError):
     """The export's output exists and ``overwrite`` was not given."""
 
 

@@ -10,6 +10,7 @@ from motionsets.store.errors import (
     DatasetNotFoundError,
     DatasetValidationError,
     MotionsetsError,
+    StoreNotWritableError,
 )
 from motionsets.store.reader import (
     DatasetListing,
@@ -21,7 +22,7 @@ from motionsets.store.reader import (
     verify_dataset,
 )
 from motionsets.store.validate import validate_episodes, validate_splits
-from motionsets.store.writer import write_dataset
+from motionsets.store.writer import check_publishable, write_dataset
 
 __all__ = [
     "ChecksumError",
@@ -30,7 +31,9 @@ __all__ = [
     "DatasetNotFoundError",
     "DatasetValidationError",
     "MotionsetsError",
+    "StoreNotWritableError",
     "check_dataset",
+    "check_publishable",
     "file_entries",
     "list_datasets",
     "read_manifest",

@@ -3,8 +3,20 @@
 from __future__ import annotations
 
 
-class MotionsetsError(Exception):
-    """Base of motionsets' own errors (the CLI prints them without a traceback)."""
+from schemas import MotionsetsError
+
+__all__ = [
+    "ChecksumError",
+    "DatasetExistsError",
+    "DatasetNotFoundError",
+    "DatasetValidationError",
+    "MotionsetsError",
+    "StoreNotWritableError",
+]
+
+
+class StoreNotWritableError(MotionsetsError, PermissionError):
+    """The data root (or the folder a dataset would go in) cannot be written."""
 
 
 class DatasetExistsError(MotionsetsError, FileExistsError):

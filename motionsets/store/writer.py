@@ -14,6 +14,7 @@ import json
 import os
 import secrets
 import shutil
+import tempfile
 import warnings
 from collections.abc import Mapping, Sequence
 from pathlib import Path
@@ -28,7 +29,7 @@ from motionsets.episode import Episode
 from motionsets.ids import parse_dataset_id, parse_version
 from motionsets.paths import DATA_FILENAME, MANIFEST_FILENAME, TMP_PREFIX, dataset_dir
 from motionsets.store.checksums import file_entries, sha256_file
-from motionsets.store.errors import DatasetExistsError, DatasetValidationError
+from motionsets.store.errors import DatasetExistsError, DatasetValidationError, StoreNotWritableError
 from motionsets.store.hdf5 import COMPRESSION, LAYOUT, write_h5
 from motionsets.store.validate import validate_episodes, validate_splits
 from schemas import ChannelSpec, Counts, DatasetManifest, FileEntry, ManifestEpisode, Provenance, dump_json
@@ -58,20 +59,8 @@ def write_dataset(
     :func:`motionsets.provenance.reproducible_time`). ``card`` renders ``card.md`` and its figures with
     :func:`motionsets.cards.render` (skipped, with a warning, when that module is absent).
     """
+    final = check_publishable(dataset_id, version, root)
     problems: list[str] = []
-    for check, value in ((parse_dataset_id, dataset_id), (parse_version, version)):
-        try:
-            check(value)
-        except ValueError as err:
-            problems.append(str(err))
-    if problems:
-        raise DatasetValidationError(f"{dataset_id}@{version}", problems)
-    final = dataset_dir(dataset_id, version, root)
-    if final.exists():
-        raise DatasetExistsError(
-            f"{final} exists: {dataset_id}@{version} is published and immutable. Publish a new version "
-            "(TFDS rule: patch = same data, minor = new fields, major = data changed) or use another root."
-        )
     episodes = list(episodes)
     channels = list(channels)
     problems += _type_problems(episodes, channels, provenance)
@@ -141,6 +130,54 @@ def write_dataset(
                 id_dir.rmdir()
         raise
     return final
+
+
+def check_publishable(dataset_id: str, version: str, root: str | Path | None = None) -> Path:
+    """Everything about *where* a dataset goes that can fail, checked before any work: a valid id and version,
+    no published version of that id and version, and a data root this process can write. Returns the folder the
+    dataset would be published as; writes nothing (a probe folder is made and removed at once).
+
+    Raises :class:`DatasetValidationError` (id or version), :class:`DatasetExistsError` or
+    :class:`StoreNotWritableError`, each naming what to do. A generator calls it before its rollout, so that a
+    user's mistake costs under a second, not the minutes of a rollout; :func:`write_dataset` calls it again.
+    """
+    problems: list[str] = []
+    for check, value in ((parse_dataset_id, dataset_id), (parse_version, version)):
+        try:
+            check(value)
+        except ValueError as err:
+            problems.append(str(err))
+    if problems:
+        raise DatasetValidationError(f"{dataset_id}@{version}", problems)
+    final = dataset_dir(dataset_id, version, root)
+    if final.exists():
+        raise DatasetExistsError(
+            f"{final} exists: {dataset_id}@{version} is published and immutable. Publish a new version "
+            "(TFDS rule: patch = same data, minor = new fields, major = data changed) or use another root."
+        )
+    _probe_writable(final.parent)
+    return final
+
+
+def _probe_writable(folder: Path) -> None:
+    """Make and remove a hidden folder in the nearest existing ancestor of ``folder`` (the first thing a write
+    creates), so that a read-only root, or a root that is a file, is reported now."""
+    existing = folder
+    while not existing.exists() and existing != existing.parent:
+        existing = existing.parent
+    if not existing.is_dir():
+        raise StoreNotWritableError(
+            f"cannot publish under {folder}: {existing} is a file, not a folder. Choose another data root "
+            "(--out, or $MOTIONSETS_DATA_ROOT)."
+        )
+    try:
+        probe = tempfile.mkdtemp(prefix=f"{TMP_PREFIX}probe-", dir=existing)
+    except OSError as err:
+        raise StoreNotWritableError(
+            f"cannot publish under {folder}: {existing} is not writable ({err.strerror}). Choose another data "
+            "root (--out, or $MOTIONSETS_DATA_ROOT)."
+        ) from None
+    os.rmdir(probe)
 
 
 def _manifest(

@@ -1,8 +1,10 @@
 """The main command: a dataset from the bundled policy, and every bad input refused with nothing written."""
 
+import os
 import shutil
 import subprocess
 import sys
+import time
 import zipfile
 
 import numpy as np
@@ -10,8 +12,9 @@ import pytest
 
 import motionsets
 from generators.reaching import main
-from generators.train import BUNDLED_POLICY
+from generators.policy_io import BUNDLED_POLICY
 from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS, SYNTHETIC_CHANNELS
+from schemas.task import ReachingTask
 
 
 def _files(root):
@@ -71,6 +74,71 @@ def test_bad_input_exits_nonzero_and_writes_nothing(tmp_path, capsys, args, mess
     assert main([*args, "--out", str(tmp_path)]) == 2
     assert message in capsys.readouterr().err
     assert _files(tmp_path) == []
+
+
+def _run_cli(*args, env=None):
+    started = time.perf_counter()
+    done = subprocess.run([sys.executable, "-m", "generators.reaching", *args], capture_output=True, text=True,
+                          check=False, env=env)
+    return done, time.perf_counter() - started
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["--height", "nan"], "finite number"),
+        (["--height", "inf"], "finite number"),
+        (["--height", "1.3"], "Reachable desk heights"),
+        (["--version", "x"], "MAJOR.MINOR.PATCH"),
+        (["--dataset-id", "Not An Id"], "invalid dataset id"),
+        (["--layout", "circle100000"], "1 to 64 targets"),
+        (["--policy", "no-such-policy.zip"], "no such file"),
+    ],
+)
+def test_user_mistakes_exit_2_fast_with_one_message_and_no_traceback(tmp_path, args, message):
+    done, seconds = _run_cli(*args, "--out", str(tmp_path / "root"))
+    assert done.returncode == 2, done.stderr
+    assert message in done.stderr and "Traceback" not in done.stderr
+    assert seconds < 2.0, f"refused after {seconds:.1f} s: the check must run before any rollout"
+    assert _files(tmp_path) == []
+
+
+def test_the_stated_reachable_heights_are_the_accepted_ones(tmp_path):
+    done, _ = _run_cli("--height", "1.3", "--out", str(tmp_path))
+    stated = [tuple(float(x) for x in part.split(" m to ")) for part in
+              done.stderr.split("Reachable desk heights for this layout and arm: ")[1].strip().rstrip("m").split(" m, or ")]
+    assert not any(lo <= 1.3 <= hi for lo, hi in stated), stated
+    for lo, hi in stated:  # every end of a stated interval is accepted, a millimetre beyond it is not
+        for height in (lo, hi):
+            ReachingTask(desk_height_m=height)
+        for height in (lo - 0.002, hi + 0.002):
+            with pytest.raises(ValueError):
+                ReachingTask(desk_height_m=height)
+
+
+def test_an_out_that_is_a_file_or_unwritable_is_refused_before_the_rollout(tmp_path):
+    a_file = tmp_path / "file"
+    a_file.write_text("not a folder")
+    done, seconds = _run_cli("--out", str(a_file / "root"))
+    assert done.returncode == 2 and "is a file, not a folder" in done.stderr and seconds < 2.0
+    if os.geteuid() != 0:  # root writes into a read-only folder anyway
+        read_only = tmp_path / "ro"
+        read_only.mkdir(mode=0o555)
+        done, seconds = _run_cli("--out", str(read_only))
+        assert done.returncode == 2 and "not writable" in done.stderr and seconds < 2.0
+        assert list(read_only.iterdir()) == []
+
+
+def test_an_existing_id_is_refused_before_the_rollout(built):
+    before = _files(built)
+    done, seconds = _run_cli("--height", "0.9", "--reps", "2", "--out", str(built))
+    assert done.returncode == 2 and "exists" in done.stderr and seconds < 2.0
+    assert _files(built) == before
+
+
+def test_provenance_command_remakes_the_dataset_in_canonical_form(built):
+    manifest = motionsets.load("reaching-circle8-h0.90", root=built).manifest
+    assert manifest.provenance.command == "python -m generators.reaching --height 0.90 --reps 2"
 
 
 def test_corrupt_policy_is_refused(tmp_path, capsys):
