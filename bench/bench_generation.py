@@ -63,7 +63,7 @@ def main() -> None:
             episodes = [e for rep, r in enumerate(chunk) for e in split_movements(r, rep, layout)]
             write_dataset(f"bench-h{config.task.desk_height_m:.2f}", "1.0.0", episodes, specs(SYNTHETIC_CHANNELS),
                           make_provenance("bench/bench_generation.py", config.model_dump(mode="json"), [0],
-                                          policy=provenance), root=root, card=False)
+                                          policy=provenance), root=root)
     write_s = time.perf_counter() - t1
     generation_rate = frames / (rollout_s + write_s)
     physics_rate = raw_physics_rate(frames)

@@ -28,12 +28,14 @@ from motionsets.commands import command_line
 from motionsets.episode import Episode
 from motionsets.ids import parse_dataset_id, parse_version
 from motionsets.provenance import make_provenance
-from motionsets.store import check_publishable, write_dataset
+from motionsets.publish import publish_dataset
+from motionsets.store import check_publishable
 from motionsets.threads import limit_threads
 from schemas import ArtifactValidationError, EpisodeMeta, MotionsetsError
 from schemas.layout import ArmGeometry, TargetLayout, Timing
 from schemas.policy import TrainConfig
 from schemas.task import ReachingTask
+from schemas.variation import ReachingVariation, TrackingSummary
 
 log = logging.getLogger("generators.reaching")
 
@@ -162,16 +164,18 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
         seeds=config.seeds,
         policy=policy_provenance,
     )
-    path = write_dataset(
+    path = publish_dataset(
         dataset_id=config.resolved_dataset_id,
         version=config.version,
         episodes=episodes,
         channels=specs(SYNTHETIC_CHANNELS),
         provenance=provenance,
-        variation={
-            **task.model_dump(mode="json"),
-            "tracking": {k: round(v, 4) for k, v in summary.items() if k != "per_target_mean_error_cm"},
-        },
+        variation=ReachingVariation(
+            **dict(task),
+            tracking=TrackingSummary(
+                **{k: round(v, 4) for k, v in summary.items() if k != "per_target_mean_error_cm"}
+            ),
+        ),
         description=(
             f"Synthetic right-arm reaching, layout {task.layout.name} at a {task.desk_height_m:.2f} m desk, "
             f"{config.reps} repetitions, rolled out deterministically from a SAC policy in MuJoCo at 100 Hz."

@@ -38,23 +38,22 @@ from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.episode import Episode
 from motionsets.paths import ue_adl_dir
 from motionsets.provenance import make_provenance
-from motionsets.real.protocol import START_POSTURE_DEG, protocol_targets
+from motionsets.ids import twin_dataset_id as twin_id
+from motionsets.real.protocol import START_POSTURE_DEG, TABLE_HEIGHT_M, protocol_targets
 from motionsets.real.ue_adl import DATASET_ID as REAL_ID
 from motionsets.real.ue_adl import SubjectInfo, UEADLConfig, read_subjects
 from motionsets.real.ue_adl import run as publish_real
-from motionsets.store import DatasetExistsError, DatasetNotFoundError, write_dataset
+from motionsets.publish import publish_dataset
+from motionsets.store import DatasetExistsError, DatasetNotFoundError
 from schemas import EpisodeMeta
 from schemas.layout import ArmGeometry, Target, TargetLayout, Timing
+from schemas.task import ReachingTask
+from schemas.variation import TwinVariation
 
-TABLE_HEIGHT_M = 0.74
 TWIN_REACH_FRACTION = 0.965  # just inside the env's own limit (0.97)
 TASK_TARGETS = {"reach_forward": 1, "reach_across": 2}
 #: 1.1.0: twins start from the database's onset posture (1.0.0 started from the protocol's fitted start point)
 TWIN_VERSION = "1.1.0"
-
-
-def twin_id(subject: str) -> str:
-    return f"reaching-ue-adl-{subject.lower()}"
 
 
 def subject_arm(info: SubjectInfo, table_below_shoulder_m: float) -> ArmGeometry:
@@ -154,29 +153,29 @@ def build_twin(info: SubjectInfo, real: motionsets.Dataset, policy, policy_prove
                version: str, root: Path | None) -> Path:
     layout, arm, geometry_notes = subject_layout(info)
     durations = real_durations(real, info.subject)
-    episodes, tracking = [], {}
+    episodes, tracking, timings = [], {}, {}
     for task, target_id in TASK_TARGETS.items():
         if task not in durations:
             continue
         timing = Timing(pause_s=0.5, out_s=round(durations[task], 2), hold_s=0.3, back_s=round(durations[task], 2))
-        envs = [ReachingEnv(layout=layout, desk_height_m=TABLE_HEIGHT_M, arm=arm, timing=timing,
-                            target_order=[target_id], initial_noise_rad=0.02,
-                            start_posture_deg=geometry_notes["start_posture_deg"]) for _ in range(reps)]
+        timings[task] = timing
+        task_model = ReachingTask(layout=layout, desk_height_m=TABLE_HEIGHT_M, arm=arm, timing=timing)
+        envs = [ReachingEnv.from_task(task_model, target_order=[target_id], initial_noise_rad=0.02,
+                                      start_posture_deg=geometry_notes["start_posture_deg"]) for _ in range(reps)]
         records = rollout(policy, envs, seeds=[seed * 1000 + r for r in range(reps)])
         task_episodes = [out_phase_episodes(r, info.subject, task, rep) for rep, r in enumerate(records)]
         episodes += task_episodes
         tracking[task] = round(float(np.mean([e.meta.extra["final_tracking_error_cm"] for e in task_episodes])), 4)
     command = f"python -m generators.twins --subjects {info.subject} --reps {reps} --seed {seed}"
-    return write_dataset(
+    return publish_dataset(
         dataset_id=twin_id(info.subject),
         version=version,
         episodes=episodes,
         channels=specs(SYNTHETIC_CHANNELS),
         provenance=make_provenance(command, {"subject": info.model_dump(mode="json"), "reps": reps,
                                              "durations_s": durations}, [seed], policy=policy_provenance),
-        variation={"desk_height_m": TABLE_HEIGHT_M, "layout": layout.model_dump(mode="json"),
-                   "arm": arm.model_dump(mode="json"), "geometry": geometry_notes,
-                   "final_tracking_error_cm": tracking, "twin_of": info.subject},
+        variation=TwinVariation(twin_of=info.subject, desk_height_m=TABLE_HEIGHT_M, layout=layout, arm=arm,
+                                timings=timings, geometry=geometry_notes, final_tracking_error_cm=tracking),
         description=(f"Synthetic twin of UE_ADL subject {info.subject}'s right arm: reach forward and reach across "
                      f"from the database's median onset posture, {reps} repetitions each, out phase only, by the SAC "
                      "policy in MuJoCo at 100 Hz; angles in the simulator's convention motionsets-arm-v1."),
@@ -225,7 +224,7 @@ def main(argv: list[str] | None = None) -> int:
                 print(f"{subject}: {error}", file=sys.stderr)
                 continue
             manifest = motionsets.load(path).manifest
-            print(f"{subject}: {path}  final tracking error (cm) {manifest.variation['final_tracking_error_cm']}")
+            print(f"{subject}: {path}  final tracking error (cm) {manifest.variation.final_tracking_error_cm}")
     except (ValueError, FileNotFoundError) as error:
         print(f"error: {error}", file=sys.stderr)
         return 2

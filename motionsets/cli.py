@@ -1,8 +1,8 @@
 """The ``motionsets`` command: list, info, verify, export and card (render, review) datasets.
 
 A thin layer: arguments are parsed into a config model (one per subcommand, pydantic), the resolved config is
-logged (``-v``), and a plain ``run(config)`` does the work. Exit status: 0 success, 1 a problem was found or
-the input was bad (the message says which), 2 a usage error (argparse).
+logged (``-v``), and a plain ``run(config)`` does the work. Exit status: 0 success, 1 a problem was found
+(``verify``, ``card review``), 2 bad input: a usage error, an unknown dataset, a bad file (the message says which).
 
     motionsets list
     motionsets info reaching-circle8-h0.90[@1.0.0] [--json]
@@ -15,19 +15,19 @@ the input was bad (the message says which), 2 a usage error (argparse).
 from __future__ import annotations
 
 import argparse
-import importlib
 import json
 import logging
 import sys
 from pathlib import Path
 from typing import Literal
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, ValidationError
 
 from motionsets.dataset import load
 from motionsets.store.errors import MotionsetsError
 from motionsets.store.reader import list_datasets, read_manifest, resolve, verify_dataset
-from schemas import ArtifactError, dump_json
+from motionsets.threads import limit_threads
+from schemas import ArtifactError, ArtifactValidationError, dump_json
 
 log = logging.getLogger("motionsets.cli")
 
@@ -88,14 +88,10 @@ class CardReviewConfig(_Config):
 Config = ListConfig | InfoConfig | VerifyConfig | ExportConfig | CardRenderConfig | CardReviewConfig
 
 
-def _optional(module: str, what: str):
-    """Import another layer of motionsets that may not be installed in this checkout yet."""
-    try:
-        return importlib.import_module(module)
-    except ModuleNotFoundError as err:
-        if err.name != module:
-            raise
-        raise MotionsetsError(f"{what} needs {module}, which this installation does not have") from None
+def _extra_missing(err: ModuleNotFoundError, what: str, extra: str) -> MotionsetsError:
+    return MotionsetsError(
+        f"{what} needs the {err.name!r} package, which is not installed: pip install 'motionsets[{extra}]'"
+    )
 
 
 def _print(text: str = "") -> None:
@@ -111,22 +107,29 @@ def run(config: Config) -> int:
     if isinstance(config, VerifyConfig):
         return _run_verify(config)
     if isinstance(config, ExportConfig):
-        exporter = _optional("motionsets.export", "export")
+        from motionsets.export import export  # the exports' libraries are an extra: imported when asked for
+
         ds = load(config.dataset, config.version, root=config.root)
-        out = exporter.export(ds, config.format, config.out, overwrite=config.overwrite)
+        out = export(ds, config.format, config.out, overwrite=config.overwrite)
         _print(f"exported {ds.dataset_id}@{ds.version} as {config.format} to {out}")
         return 0
     if isinstance(config, CardRenderConfig):
-        cards = _optional("motionsets.cards", "card render")
+        try:
+            from motionsets.cards import render  # matplotlib and jinja2: the cards extra
+        except ModuleNotFoundError as err:
+            raise _extra_missing(err, "card render", "cards") from None
         ds = load(config.dataset, config.version, root=config.root)
-        path = cards.render(ds, config.out)
+        path = render(ds, config.out)
         _print(f"rendered the card of {ds.dataset_id}@{ds.version} to {path}")
         return 0
     if isinstance(config, CardReviewConfig):
-        cards = _optional("motionsets.cards", "card review")
+        try:
+            from motionsets.cards import review
+        except ModuleNotFoundError as err:
+            raise _extra_missing(err, "card review", "cards") from None
         if not config.card.is_file():
             raise MotionsetsError(f"{config.card}: no such card")
-        problems = cards.review(config.card)
+        problems = review(config.card)
         for p in problems:
             _print(f"{config.card}: {p}")
         _print(f"{config.card}: {'OK' if not problems else f'{len(problems)} problem(s)'}")
@@ -172,7 +175,7 @@ def _run_info(config: InfoConfig) -> int:
     if m.splits:
         _print("  splits: " + ", ".join(f"{k} ({len(v)} episodes)" for k, v in m.splits.items()))
     if m.variation:
-        _print(f"  variation: {json.dumps(m.variation)}")
+        _print(f"  variation: {json.dumps(m.variation_mapping())}")
     _print("  channels:")
     for ch in m.channels:
         shape = "(T" + "".join(f", {d}" for d in ch.shape) + ")"
@@ -254,26 +257,37 @@ _CONFIGS: dict[str, type[_Config]] = {
 }
 
 
-def parse_config(argv: list[str] | None = None) -> tuple[Config, argparse.Namespace]:
-    """Parse the command line into its config model."""
-    args = build_parser().parse_args(argv)
+def config_of(args: argparse.Namespace) -> Config:
+    """The parsed command line as its config model; raises :class:`schemas.ArtifactValidationError` listing
+    every bad value."""
     command = args.command if args.command != "card" else f"card-{args.card_command}"
     model = _CONFIGS[command]
     values = {k: v for k, v in vars(args).items() if k in model.model_fields and k != "command"}
-    return model(**values), args
+    try:
+        return model(**values)
+    except ValidationError as err:
+        raise ArtifactValidationError.from_pydantic(err, "the command line", model.__name__) from None
+
+
+def parse_config(argv: list[str] | None = None) -> tuple[Config, argparse.Namespace]:
+    """Parse the command line into its config model."""
+    args = build_parser().parse_args(argv)
+    return config_of(args), args
 
 
 def main(argv: list[str] | None = None) -> int:
-    config, args = parse_config(argv)
+    args = build_parser().parse_args(argv)
     logging.basicConfig(level=logging.INFO if args.verbose else logging.WARNING, format="%(message)s")
-    log.info("motionsets %s: %s", config.command, config.model_dump_json())
+    limit_threads()
     try:
+        config = config_of(args)
+        log.info("motionsets %s: %s", config.command, config.model_dump_json())
         return run(config)
-    except Exception as err:  # a CLI user gets the message, not a traceback (--debug shows it)
+    except (MotionsetsError, OSError) as err:  # a user's mistake or a bad file: the message, no traceback
         if args.debug:
             raise
         sys.stderr.write(f"motionsets: error: {err}\n")
-        return 1
+        return 2
 
 
 if __name__ == "__main__":

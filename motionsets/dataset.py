@@ -14,7 +14,7 @@ dataset); nothing is read on open but the manifest.
 
 from __future__ import annotations
 
-import functools
+import logging
 import os
 from collections.abc import Callable, Iterable, Iterator, Mapping, Sequence
 from pathlib import Path
@@ -30,6 +30,8 @@ from motionsets.store.errors import ChecksumError, MotionsetsError
 from motionsets.store.hdf5 import LAYOUT
 from motionsets.store.reader import check_dataset, read_manifest, resolve, verify_dataset
 from schemas import ChannelSpec, DatasetManifest, ManifestEpisode
+
+log = logging.getLogger("motionsets")
 
 Reference = Literal["absolute", "onset"]
 
@@ -307,8 +309,10 @@ class Dataset:
         ``ds[i]`` is one ``(x, y)`` pair; ``ds[list_of_indices]`` is a whole batch ``(B, window, n_in),
         (B, n_out)`` in one indexing operation, which is what :meth:`dataloader` uses.
         """
+        from motionsets.torch_data import WindowDataset  # torch is an extra, for PyTorch users only
+
         X, Y = self.windows(window, stride, inputs, outputs, reference, dtype=np.float32)
-        return make_window_dataset(X, Y)
+        return WindowDataset(X, Y)
 
     def dataloader(
         self,
@@ -330,6 +334,8 @@ class Dataset:
         it runs at the speed of indexing the tensors. ``shuffle`` draws a new order each epoch from a
         generator seeded with ``seed``.
         """
+        from motionsets.torch_data import window_dataloader
+
         return window_dataloader(
             self.torch_dataset(window, stride, inputs, outputs, reference),
             batch_size=batch_size,
@@ -381,100 +387,6 @@ def make_windows(
     return view.transpose(0, 2, 1), y[window - 1 :: stride]
 
 
-@functools.cache
-def _torch_classes():
-    import torch  # torch only for PyTorch users: `import motionsets` stays light
-
-    class WindowDataset(torch.utils.data.Dataset):
-        """Windows as float32 tensors. An int index gives one ``(x, y)`` pair; a 1-D tensor, list or array of
-        indices gives a whole batch in one ``index_select`` (what :func:`window_dataloader` feeds it)."""
-
-        def __init__(self, inputs, targets):
-            self.inputs = torch.from_numpy(np.ascontiguousarray(inputs, dtype=np.float32))
-            self.targets = torch.from_numpy(np.ascontiguousarray(targets, dtype=np.float32))
-
-        def __len__(self) -> int:
-            return self.inputs.shape[0]
-
-        def __getitem__(self, index):
-            if isinstance(index, (int, np.integer, slice)):
-                return self.inputs[index], self.targets[index]
-            index = torch.as_tensor(index, dtype=torch.long)
-            return self.inputs.index_select(0, index), self.targets.index_select(0, index)
-
-        def __reduce__(self):  # picklable for DataLoader workers although the class is made here
-            return make_window_dataset, (self.inputs.numpy(), self.targets.numpy())
-
-    class BatchIndexSampler:
-        """Yields each batch as one index tensor: a slice of ``torch.randperm`` (shuffle) or of ``arange``.
-
-        Faster than ``BatchSampler(RandomSampler(...))``, which builds a Python list of ints per batch.
-        """
-
-        def __init__(self, n: int, batch_size: int, shuffle: bool, drop_last: bool, generator):
-            if batch_size < 1:
-                raise ValueError(f"batch_size must be >= 1, not {batch_size}")
-            self.n, self.batch_size, self.shuffle, self.drop_last = n, batch_size, shuffle, drop_last
-            self.generator = generator
-
-        def __iter__(self):
-            order = torch.randperm(self.n, generator=self.generator) if self.shuffle else torch.arange(self.n)
-            batches = order.split(self.batch_size)
-            if self.drop_last and batches and len(batches[-1]) < self.batch_size:
-                batches = batches[:-1]
-            # A generator: the permutation is drawn at the first batch, not when iter() is called (DataLoader's
-            # worker iterator calls iter() twice before its first batch, which would skip a permutation).
-            yield from batches
-
-        def __len__(self) -> int:
-            full, rest = divmod(self.n, self.batch_size)
-            return full + (1 if rest and not self.drop_last else 0)
-
-    class WindowLoader(torch.utils.data.DataLoader):
-        """A DataLoader whose single-process iteration hands the dataset each batch's index tensor directly.
-
-        With ``num_workers=0`` and no pinned memory, DataLoader's generic iterator only adds per-batch
-        bookkeeping (profiler scope, fetcher, ``default_convert`` of tensors that are already tensors): about
-        20 us a batch, a quarter of the time of indexing a batch of 256 windows. The batches are the same.
-        """
-
-        def __iter__(self):
-            if self.num_workers > 0 or self.pin_memory:
-                return super().__iter__()
-            dataset = self.dataset
-            return (dataset[index] for index in self.sampler)
-
-    return WindowDataset, BatchIndexSampler, WindowLoader
-
-
-def make_window_dataset(X: np.ndarray, Y: np.ndarray):
-    """A PyTorch dataset over windows ``X`` ``(N, window, n_in)`` and targets ``Y`` ``(N, n_out)``."""
-    if len(X) != len(Y):
-        raise ValueError(f"X has {len(X)} windows but Y has {len(Y)} targets")
-    return _torch_classes()[0](X, Y)
-
-
-def window_dataloader(
-    dataset,
-    *,
-    batch_size: int = 256,
-    shuffle: bool = True,
-    drop_last: bool = False,
-    seed: int = 0,
-    num_workers: int = 0,
-):
-    """A DataLoader handing ``dataset`` one index tensor per batch (one indexing per batch, no collation).
-
-    ``shuffle`` draws a new permutation each epoch from a generator seeded with ``seed``: the sequence of
-    epochs is reproducible."""
-    import torch
-
-    sampler = _torch_classes()[1](
-        len(dataset), batch_size, shuffle, drop_last, torch.Generator().manual_seed(seed)
-    )
-    return _torch_classes()[2](dataset, batch_size=None, sampler=sampler, num_workers=num_workers)
-
-
 def open_dataset(folder: str | os.PathLike, *, verify: bool = True) -> Dataset:
     """Open the dataset in ``folder`` (holding manifest.json). ``verify`` checks every file's SHA-256 against
     the manifest (cached: a repeat open only stats the files) and raises :class:`ChecksumError`."""
@@ -499,8 +411,12 @@ def load(
 ) -> Dataset:
     """Open a dataset by id (``"reaching-circle8-h0.90"``, ``"...@1.0.0"``) or folder path.
 
-    ``version`` None takes the newest. Ids are looked up in ``root`` if given, else in
-    :func:`motionsets.paths.data_root` then in the releases shipped with the package. Never imports mujoco or
-    stable-baselines3.
+    ``version`` None takes the newest version found; pin one (``"id@2.0.0"`` or ``version=``) for results that
+    must not change when a newer version is built. Ids are looked up in ``root`` if given, else in
+    :func:`motionsets.paths.data_root` then in the releases shipped with the package. The version and folder it
+    resolved to are logged (logger ``motionsets``, level INFO) and are ``ds.version`` and ``ds.path``. Never
+    imports mujoco, torch or stable-baselines3.
     """
-    return open_dataset(resolve(id_or_path, version, root), verify=verify)
+    folder = resolve(id_or_path, version, root)
+    log.info("motionsets.load(%r): %s@%s from %s", str(id_or_path), folder.parent.name, folder.name, folder)
+    return open_dataset(folder, verify=verify)

@@ -19,10 +19,14 @@ from __future__ import annotations
 import re
 from typing import Literal, NamedTuple
 
-from schemas import DATASET_ID_PATTERN, SEMVER_PATTERN
+from schemas import DATASET_ID_PATTERN, SEMVER_PATTERN, MotionsetsError
 
 _ID_RE = re.compile(DATASET_ID_PATTERN)
 _SEMVER_RE = re.compile(SEMVER_PATTERN)
+
+
+class InvalidReferenceError(MotionsetsError, ValueError):
+    """A dataset id, version or reference that is not well formed; the message says what is allowed."""
 
 
 class Version(NamedTuple):
@@ -49,7 +53,7 @@ class Reference(NamedTuple):
 def parse_dataset_id(text: str) -> str:
     """Return ``text`` if it is a valid dataset id, else raise ValueError saying what is allowed."""
     if not isinstance(text, str) or not _ID_RE.match(text):
-        raise ValueError(
+        raise InvalidReferenceError(
             f"invalid dataset id {text!r}: use lowercase letters, digits, dots and dashes, starting and "
             "ending with a letter or digit, at most 100 characters (e.g. 'reaching-circle8-h0.90')"
         )
@@ -60,7 +64,7 @@ def parse_version(text: str) -> Version:
     """``"1.2.3"`` -> ``Version(1, 2, 3)``; raise ValueError otherwise."""
     m = _SEMVER_RE.match(text) if isinstance(text, str) else None
     if not m:
-        raise ValueError(f"invalid version {text!r}: use MAJOR.MINOR.PATCH, e.g. '1.0.0'")
+        raise InvalidReferenceError(f"invalid version {text!r}: use MAJOR.MINOR.PATCH, e.g. '1.0.0'")
     return Version(int(m[1]), int(m[2]), int(m[3]))
 
 
@@ -84,6 +88,12 @@ def format_ref(dataset_id: str, version: str | None = None) -> str:
         return dataset_id
     parse_version(version)
     return f"{dataset_id}@{version}"
+
+
+def twin_dataset_id(subject: str) -> str:
+    """The id of the synthetic twin of a real subject: ``reaching-ue-adl-<subject>`` in lower case (the twins
+    reproduce the UE_ADL protocol), e.g. ``reaching-ue-adl-adl001``."""
+    return parse_dataset_id(f"reaching-ue-adl-{subject.lower()}")
 
 
 def next_version(version: str, change: Literal["patch", "minor", "major"]) -> str:

@@ -7,8 +7,6 @@ problem), write with ``model.model_dump(mode="json")`` (or :func:`dump_json`). J
 
 from __future__ import annotations
 
-import importlib
-
 from schemas._base import (
     CHANNEL_NAME_PATTERN,
     DATASET_ID_PATTERN,
@@ -29,17 +27,23 @@ from schemas.benchmark import BenchmarkResult, DatasetRef
 from schemas.card import SIZE_CATEGORIES, CardFrontMatter, ConfigEntry, DataFilesEntry, size_category
 from schemas.channel import KNOWN_UNITS, UNIT_SUFFIXES, ChannelSpec, unit_from_name
 from schemas.episode import EpisodeMeta
+from schemas.layout import MAX_TARGETS, ArmGeometry, RewardWeights, Target, TargetLayout, Timing
 from schemas.manifest import Counts, DatasetManifest, FileEntry, ManifestEpisode, StorageInfo
+from schemas.policy import PolicyProvenance, TrainConfig
 from schemas.provenance import Provenance, SourceInfo
+from schemas.task import ReachingTask, TaskVariation
+from schemas.variation import ReachingVariation, TrackingSummary, TwinVariation, Variation
 
 __all__ = [
     "CHANNEL_NAME_PATTERN",
     "DATASET_ID_PATTERN",
     "EPISODE_ID_PATTERN",
     "KNOWN_UNITS",
+    "MAX_TARGETS",
     "SEMVER_PATTERN",
     "SIZE_CATEGORIES",
     "UNIT_SUFFIXES",
+    "ArmGeometry",
     "Artifact",
     "ArtifactError",
     "ArtifactValidationError",
@@ -55,11 +59,23 @@ __all__ = [
     "FileEntry",
     "ManifestEpisode",
     "MotionsetsError",
+    "PolicyProvenance",
     "Provenance",
+    "ReachingTask",
+    "ReachingVariation",
+    "RewardWeights",
     "SchemaVersionError",
     "SchemaVersionWarning",
     "SourceInfo",
     "StorageInfo",
+    "Target",
+    "TargetLayout",
+    "TaskVariation",
+    "Timing",
+    "TrackingSummary",
+    "TrainConfig",
+    "TwinVariation",
+    "Variation",
     "check_schema_version",
     "dump_json",
     "load_artifact",
@@ -68,17 +84,4 @@ __all__ = [
     "unit_from_name",
 ]
 
-# Models of the lead (arm layout, policy provenance, task variation) join this namespace when present.
-for _name in ("schemas.layout", "schemas.policy", "schemas.task"):
-    try:
-        _mod = importlib.import_module(_name)
-    except ModuleNotFoundError as _err:
-        if _err.name != _name:  # the module exists but one of its own imports is missing: say so
-            raise
-        continue
-    _public = getattr(_mod, "__all__", [n for n in vars(_mod) if not n.startswith("_")])
-    for _n in _public:
-        if _n not in globals():
-            globals()[_n] = getattr(_mod, _n)
-            __all__.append(_n)
-del _name
+

@@ -12,6 +12,7 @@ from schemas._base import DATASET_ID_PATTERN, SEMVER_PATTERN, Artifact, to_utc
 from schemas.channel import ChannelSpec
 from schemas.episode import EpisodeMeta
 from schemas.provenance import Provenance
+from schemas.variation import Variation
 
 
 class ManifestEpisode(EpisodeMeta):
@@ -79,8 +80,9 @@ class DatasetManifest(Artifact):
     license: str = Field(min_length=1)
     created_utc: datetime = Field(description="equals provenance.created_utc")
     angle_convention: str = Field(description="name of the joint-angle convention of the angle channels")
-    variation: dict[str, Any] = Field(
-        default_factory=dict, description="desk height, layout, arm geometry, ..."
+    variation: Variation = Field(
+        default_factory=dict,
+        description="a synthetic dataset's task and tracking (typed, by its kind), else the importer's mapping",
     )
     channels: list[ChannelSpec]
     episodes: list[ManifestEpisode]
@@ -133,6 +135,12 @@ class DatasetManifest(Artifact):
         if problems:
             raise ValueError("\n".join(problems))
         return self
+
+    def variation_mapping(self) -> dict[str, Any]:
+        """The variation as plain JSON values, whatever its kind (for a card, ``motionsets info``, an export)."""
+        if isinstance(self.variation, BaseModel):
+            return self.variation.model_dump(mode="json")
+        return dict(self.variation)
 
     def channel(self, name: str) -> ChannelSpec:
         for c in self.channels:

@@ -142,6 +142,7 @@ class ReachingTask(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
+    schema_version: str = TASK_SCHEMA_VERSION
     desk_height_m: float = Field(
         0.9,
         description=f"desk height above the floor (m), within {DESK_HEIGHT_BOUNDS_M[0]}-{DESK_HEIGHT_BOUNDS_M[1]} m "

@@ -86,8 +86,10 @@ def _tiny_provenance(**overrides):
 
 @pytest.fixture
 def make_dataset() -> Callable[..., Path]:
-    """``make_dataset(dataset_id="tiny", version="1.0.0", **write_dataset_kwargs) -> folder`` (no card)."""
+    """``make_dataset(dataset_id="tiny", version="1.0.0", card=False, **write_dataset_kwargs) -> folder``
+    (``card=True``: published with its card, :func:`motionsets.publish.publish_dataset`)."""
     from motionsets.channels import COMMON_CHANNELS, SYNTHETIC_CHANNELS, specs
+    from motionsets.publish import publish_dataset
     from motionsets.store import write_dataset
 
     def make(dataset_id: str = "tiny", version: str = "1.0.0", *, synthetic: bool = True, **kwargs) -> Path:
@@ -96,10 +98,8 @@ def make_dataset() -> Callable[..., Path]:
         kwargs.setdefault("provenance", _tiny_provenance())
         kwargs.setdefault("variation", {"desk_height_m": 0.9, "layout": "circle8"})
         kwargs.setdefault("description", "tiny test dataset")
-        kwargs.setdefault("card", False)
-        return write_dataset(
-            dataset_id=dataset_id, version=version, episodes=episodes, channels=channels, **kwargs
-        )
+        write = publish_dataset if kwargs.pop("card", False) else write_dataset
+        return write(dataset_id=dataset_id, version=version, episodes=episodes, channels=channels, **kwargs)
 
     return make
 

@@ -25,19 +25,46 @@ from motionsets.export._common import ExportError, ExportExistsError
 
 __all__ = ["FORMATS", "ExportError", "ExportExistsError", "export", "formats", "register_format"]
 
-#: format name -> "module:function"; the function is ``fn(ds, out: Path, *, overwrite: bool, **options) -> Path``.
-FORMATS: dict[str, str] = {
-    "hf": "motionsets.export.hf:export_hf",
-    "minari": "motionsets.export.minari_export:export_minari",
-    "lerobot": "motionsets.export.lerobot_export:export_lerobot",
-}
+Exporter = Callable[..., Path]
+"""``fn(ds, out: Path, *, overwrite: bool, **options) -> Path``."""
 
 
-def register_format(name: str, entry_point: str) -> None:
-    """Add (or replace) a format: ``entry_point`` is ``"package.module:function"``, imported on first use."""
-    if ":" not in entry_point:
-        raise ValueError(f"entry point {entry_point!r} must be 'module:function'")
-    FORMATS[name] = entry_point
+# Lazy factories (Minari's storage registry): each format's module imports its library (datasets, minari,
+# lerobot) only when that format is asked for, so exporting to one never needs the others installed.
+def _hf() -> Exporter:
+    from motionsets.export.hf import export_hf
+
+    return export_hf
+
+
+def _minari() -> Exporter:
+    from motionsets.export.minari_export import export_minari
+
+    return export_minari
+
+
+def _lerobot() -> Exporter:
+    from motionsets.export.lerobot_export import export_lerobot
+
+    return export_lerobot
+
+
+#: format name -> a factory returning the format's exporter.
+FORMATS: dict[str, Callable[[], Exporter]] = {"hf": _hf, "minari": _minari, "lerobot": _lerobot}
+
+
+def register_format(name: str, factory: Callable[[], Exporter] | str) -> None:
+    """Add (or replace) a format: ``factory`` returns the exporter, or is a ``"package.module:function"`` entry
+    point of another package, imported on first use."""
+    if isinstance(factory, str):
+        module, sep, function = factory.partition(":")
+        if not sep:
+            raise ValueError(f"entry point {factory!r} must be 'module:function'")
+
+        def factory() -> Exporter:
+            return getattr(importlib.import_module(module), function)
+
+    FORMATS[name] = factory
 
 
 def formats() -> list[str]:
@@ -45,13 +72,12 @@ def formats() -> list[str]:
     return sorted(FORMATS)
 
 
-def _factory(fmt: str) -> Callable[..., Path]:
+def _factory(fmt: str) -> Exporter:
     try:
-        entry = FORMATS[fmt]
+        make = FORMATS[fmt]
     except KeyError:
         raise ExportError(f"unknown export format {fmt!r}; known: {', '.join(formats())}") from None
-    module, _, name = entry.partition(":")
-    return getattr(importlib.import_module(module), name)
+    return make()
 
 
 def export(ds, fmt: str, out: str | Path, *, overwrite: bool = False, **options) -> Path:

@@ -9,7 +9,7 @@ import warnings
 from pathlib import Path
 from typing import NamedTuple
 
-from motionsets.ids import parse_ref, parse_version
+from motionsets.ids import InvalidReferenceError, parse_ref, parse_version
 from motionsets.paths import MANIFEST_FILENAME, data_root, releases_dir
 from motionsets.store.checksums import verify_files
 from motionsets.store.errors import ChecksumError, DatasetNotFoundError
@@ -95,7 +95,7 @@ def resolve(
         raise DatasetNotFoundError(f"{folder}: no {MANIFEST_FILENAME} here (nor version folders holding one)")
     ref = parse_ref(str(id_or_path))
     if ref.version is not None and version is not None and ref.version != version:
-        raise ValueError(f"two versions asked for: {id_or_path!r} and version={version!r}")
+        raise InvalidReferenceError(f"two versions asked for: {id_or_path!r} and version={version!r}")
     wanted = ref.version or version
     if wanted is not None:
         parse_version(wanted)

@@ -9,14 +9,12 @@ and never touches other versions. A published version is never overwritten.
 from __future__ import annotations
 
 import contextlib
-import importlib
 import json
 import os
 import secrets
 import shutil
 import tempfile
-import warnings
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -41,23 +39,27 @@ def write_dataset(
     episodes: Sequence[Episode],
     channels: Sequence[ChannelSpec],
     provenance: Provenance,
-    variation: Mapping[str, Any] | None = None,
+    variation: pydantic.BaseModel | Mapping[str, Any] | None = None,
     description: str = "",
     license: str = "MIT",
     splits: Mapping[str, Sequence[str]] | None = None,
     root: str | Path | None = None,
     *,
     angle_convention: str = ANGLE_CONVENTION,
-    card: bool = True,
+    add_files: Callable[[Path], None] | None = None,
 ) -> Path:
-    """Publish ``episodes`` as ``<root>/<dataset_id>/<version>/`` (manifest.json, data.h5, card.md) and
-    return that folder.
+    """Publish ``episodes`` as ``<root>/<dataset_id>/<version>/`` (manifest.json, data.h5) and return that
+    folder.
 
     Raises :class:`DatasetExistsError` if the version exists (nothing is changed), and
     :class:`DatasetValidationError` listing every problem of the inputs (nothing is written). The same inputs
     give the same bytes: ``provenance.created_utc`` is the manifest's time (see
-    :func:`motionsets.provenance.reproducible_time`). ``card`` renders ``card.md`` and its figures with
-    :func:`motionsets.cards.render` (skipped, with a warning, when that module is absent).
+    :func:`motionsets.provenance.reproducible_time`).
+
+    ``add_files(folder)``, if given, is called with the build folder once data.h5 and manifest.json are in it,
+    before it is renamed into place: the files it adds (a card and its figures, see
+    :func:`motionsets.publish.publish_dataset`) are listed in the manifest with their checksums, and a failure
+    there publishes nothing. The store itself writes data and manifest only.
     """
     final = check_publishable(dataset_id, version, root)
     problems: list[str] = []
@@ -111,8 +113,8 @@ def write_dataset(
         files = {DATA_FILENAME: FileEntry(sha256=sha256_file(data_path), size=data_path.stat().st_size)}
         manifest = manifest.model_copy(update={"files": files})
         _write_text(tmp / MANIFEST_FILENAME, dump_json(manifest))
-        if card:
-            _render_card(tmp)
+        if add_files is not None:
+            add_files(tmp)
             manifest = manifest.model_copy(update={"files": file_entries(tmp)})
             _write_text(tmp / MANIFEST_FILENAME, dump_json(manifest))
         _fsync_tree(tmp)
@@ -199,6 +201,8 @@ def _manifest(
     ]
     # A round trip through JSON makes the variation plain JSON (tuples -> lists, NumPy scalars -> numbers,
     # pydantic models such as schemas.ArmGeometry -> their JSON) and fails on what cannot be JSON.
+    if isinstance(variation, pydantic.BaseModel):  # a typed variation (schemas.variation)
+        variation = variation.model_dump(mode="json")
     plain_variation = json.loads(json.dumps(dict(variation or {}), allow_nan=False, default=_plain))
     return DatasetManifest(
         dataset_id=dataset_id,
@@ -249,29 +253,6 @@ def _type_problems(episodes: list, channels: list, provenance: object) -> list[s
     if not isinstance(provenance, Provenance):
         problems.append(f"provenance: a schemas.Provenance is needed, not {type(provenance).__name__}")
     return problems
-
-
-def _render_card(folder: Path) -> None:
-    # motionsets.cards sits above the store (it reads a Dataset and draws figures with matplotlib), so it is
-    # imported when a card is asked for, not when the store is imported; it may also not be installed yet.
-    try:
-        cards = importlib.import_module("motionsets.cards")
-    except ModuleNotFoundError as err:
-        if err.name != "motionsets.cards":
-            raise
-        cards = None
-    render = getattr(cards, "render", None)
-    if render is None:
-        warnings.warn(
-            "motionsets.cards.render is not available: dataset written without card.md", stacklevel=3
-        )
-        return
-    dataset = importlib.import_module("motionsets.dataset")
-    ds = dataset.open_dataset(folder, verify=False)
-    try:
-        render(ds, folder)
-    finally:
-        ds.close()
 
 
 def _write_text(path: Path, text: str) -> None:

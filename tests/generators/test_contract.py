@@ -55,7 +55,7 @@ def test_every_generated_channel_value_is_covered_by_its_description(generated):
     for code in phases:
         assert f"{code} {PHASE_NAMES[int(code)]}" in description
     targets = np.unique(np.concatenate([e.channels[TARGET_ID] for e in generated.episodes]))
-    layout_ids = {t["id"] for t in manifest.variation["layout"]["targets"]}
+    layout_ids = {t.id for t in manifest.variation.layout.targets}
     assert set(targets.tolist()) <= {0} | layout_ids
     assert "0 = centre" in manifest.channel(TARGET_ID).description
     for name in JOINT_ANGLE_CHANNELS:

@@ -63,9 +63,9 @@ def test_verify_passes_then_fails_after_tampering(make_dataset, capsys):
         (["card", "review", "/no/such/card.md"], "no such card"),
     ],
 )
-def test_bad_input_exits_1_with_a_clear_message(make_dataset, capsys, argv, message):
+def test_bad_input_exits_2_with_a_clear_message(make_dataset, capsys, argv, message):
     make_dataset()
-    assert main(argv) == 1
+    assert main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("motionsets: error: ") and message in err
 
@@ -96,7 +96,6 @@ def test_console_script_runs(make_dataset):
 
 
 def test_card_render_then_review_delegates_to_the_cards_module(make_dataset, tmp_path, capsys):
-    pytest.importorskip("motionsets.cards")
     make_dataset()
     out = tmp_path / "card"
     assert main(["card", "render", "tiny", "--out", str(out)]) == 0
@@ -110,9 +109,7 @@ def test_card_render_then_review_delegates_to_the_cards_module(make_dataset, tmp
 
 
 def test_export_delegates_to_the_export_module(make_dataset, tmp_path, capsys):
-    pytest.importorskip("motionsets.export")
-    pytest.importorskip("datasets")
     make_dataset()
     assert main(["export", "tiny", "--format", "hf", "--out", str(tmp_path / "hf")]) == 0
     assert "exported tiny@1.0.0 as hf" in capsys.readouterr().out
-    assert main(["export", "tiny", "--format", "hf", "--out", str(tmp_path / "hf")]) == 1  # exists
+    assert main(["export", "tiny", "--format", "hf", "--out", str(tmp_path / "hf")]) == 2  # exists

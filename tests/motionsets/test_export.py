@@ -79,7 +79,6 @@ def synthetic_ds(tmp_path_factory):
         provenance(),
         splits={"train": ["ep000", "ep001"], "test": ["ep002"]},
         root=tmp_path_factory.mktemp("data"),
-        card=False,
     )
     return motionsets.load(path)
 
@@ -94,7 +93,6 @@ def real_ds(tmp_path_factory):
         specs(COMMON_CHANNELS),
         provenance(),
         root=tmp_path_factory.mktemp("data"),
-        card=False,
     )
     return motionsets.load(path)
 

@@ -93,7 +93,6 @@ def synthetic_ds(tmp_path_factory):
         specs(SYNTHETIC_CHANNELS),
         provenance(),
         root=tmp_path_factory.mktemp("data"),
-        card=False,
     )
     return motionsets.load(path)
 
@@ -124,7 +123,7 @@ def test_lerobot_export_round_trips_frames_and_values(lerobot_dataset_cls, synth
 def test_lerobot_export_of_real_data_maps_elbow_angles_to_the_action(lerobot_dataset_cls, tmp_path):
     eps = [real_episode(0, 30), real_episode(1, 20)]
     path = motionsets.write_dataset(
-        "ue-adl-test", "1.0.0", eps, specs(COMMON_CHANNELS), provenance(), root=tmp_path / "data", card=False
+        "ue-adl-test", "1.0.0", eps, specs(COMMON_CHANNELS), provenance(), root=tmp_path / "data"
     )
     ds = motionsets.load(path)
     out = export(ds, "lerobot", tmp_path / "lerobot", repo_id="me/ue-adl", card=False)

@@ -274,9 +274,7 @@ def test_full_verify_catches_what_the_cache_cannot(make_dataset):
         ds.verify(full=True)
 
 
-def test_failed_write_leaves_no_half_dataset_and_older_versions_intact(make_dataset, monkeypatch):
-    from motionsets.store import writer
-
+def test_failed_write_leaves_no_half_dataset_and_older_versions_intact(make_dataset):
     make_dataset()
     before = snapshot(data_root())
 
@@ -284,9 +282,8 @@ def test_failed_write_leaves_no_half_dataset_and_older_versions_intact(make_data
         assert (folder / "data.h5").is_file()  # midway: data written, card not yet
         raise RuntimeError("disk on fire")
 
-    monkeypatch.setattr(writer, "_render_card", fail)
     with pytest.raises(RuntimeError, match="disk on fire"):
-        make_dataset(version="2.0.0", card=True)
+        make_dataset(version="2.0.0", add_files=fail)
     assert snapshot(data_root()) == before
 
 
@@ -297,12 +294,12 @@ def test_killed_write_leaves_no_version_and_is_cleaned_up_by_the_next(make_datas
         f"""
         import os, sys
         sys.path.insert(0, {str(Path(__file__).parents[1])!r})
-        from motionsets.store import writer
-        writer._render_card = lambda folder: os._exit(9)   # killed midway, no cleanup runs
+        from motionsets.store import write_dataset
         import conftest
         from motionsets.channels import SYNTHETIC_CHANNELS, specs
-        writer.write_dataset(dataset_id="tiny", version="2.0.0", episodes=conftest._tiny_episodes(),
-                             channels=specs(SYNTHETIC_CHANNELS), provenance=conftest._tiny_provenance())
+        write_dataset(dataset_id="tiny", version="2.0.0", episodes=conftest._tiny_episodes(),
+                      channels=specs(SYNTHETIC_CHANNELS), provenance=conftest._tiny_provenance(),
+                      add_files=lambda folder: os._exit(9))   # killed midway, no cleanup runs
         """
     )
     done = subprocess.run(
@@ -322,16 +319,13 @@ def test_killed_write_leaves_no_version_and_is_cleaned_up_by_the_next(make_datas
     }
 
 
-def test_files_beside_data_are_checksummed(make_dataset, monkeypatch):
-    from motionsets.store import writer
-
+def test_files_beside_data_are_checksummed(make_dataset):
     def card(folder):
         (folder / "card.md").write_text("# tiny\n")
         (folder / "figures").mkdir()
         (folder / "figures" / "a.png").write_bytes(b"png")
 
-    monkeypatch.setattr(writer, "_render_card", card)
-    folder = make_dataset(card=True)
+    folder = make_dataset(add_files=card)
     m = read_manifest(folder)
     assert sorted(m.files) == ["card.md", "data.h5", "figures/a.png"]
     (folder / "figures" / "a.png").write_bytes(b"PNG")
@@ -396,7 +390,6 @@ def test_golden_dataset_of_layout_1_0_still_loads(tiny_episodes):
 
 
 def test_same_inputs_give_identical_bytes_card_and_figures_included(make_dataset, tiny_episodes, tmp_path):
-    pytest.importorskip("motionsets.cards")
     folders = [make_dataset(root=tmp_path / k, episodes=tiny_episodes(2, 30), card=True) for k in "ab"]
     files = [{p.relative_to(f): p.read_bytes() for p in f.rglob("*") if p.is_file()} for f in folders]
     assert "card.md" in {str(k) for k in files[0]} and files[0] == files[1]

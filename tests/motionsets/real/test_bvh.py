@@ -169,6 +169,5 @@ def test_bvh_files_become_a_publishable_dataset_and_bad_ones_are_reported(tmp_pa
         bvh.channel_specs(),
         make_provenance("test"),
         root=tmp_path / "data",
-        card=False,
     )
     assert motionsets.load(path).manifest.angle_convention == "motionsets-arm-v1"

@@ -70,7 +70,6 @@ def test_imported_files_can_be_published(tmp_path):
         specs,
         make_provenance("test"),
         root=tmp_path / "data",
-        card=False,
     )
     assert len(motionsets.load(path).filter(subject="P01")) == 2
 
