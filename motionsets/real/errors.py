@@ -8,6 +8,8 @@ from pathlib import Path
 
 from pydantic import BaseModel, ConfigDict
 
+from schemas import MotionsetsError
+
 
 class ImportProblem(BaseModel):
     """One problem of one input file. ``line`` is 1-based (the header is line 1); None for the whole file."""
@@ -27,7 +29,7 @@ class ImportProblem(BaseModel):
         return cls(file=str(file), line=line, message=message)
 
 
-class RealDataImportError(ValueError):
+class RealDataImportError(MotionsetsError, ValueError):
     """One error listing every problem (each with file and line)."""
 
     def __init__(self, problems: Iterable[ImportProblem], what: str = "import"):

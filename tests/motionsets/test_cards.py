@@ -13,6 +13,7 @@ from motionsets import cards
 from motionsets.cards.stats import compute_stats, count_runs, tracking_error_m
 from motionsets.channels import COMMON_CHANNELS, SYNTHETIC_CHANNELS, specs
 from motionsets.episode import Episode
+from motionsets.publish import publish_dataset
 from schemas import CardFrontMatter, EpisodeMeta, Provenance, SourceInfo
 
 
@@ -62,7 +63,7 @@ def provenance(**kw) -> Provenance:
 @pytest.fixture(scope="module")
 def synthetic_ds(tmp_path_factory):
     eps = [synthetic_episode(i) for i in range(3)]
-    path = motionsets.write_dataset(
+    path = publish_dataset(
         "reaching-circle8-h0.90",
         "1.0.0",
         eps,
@@ -87,7 +88,7 @@ def real_ds(tmp_path_factory):
             citation="Some et al. 2020",
         )
     )
-    path = motionsets.write_dataset(
+    path = publish_dataset(
         "ue-adl-test",
         "1.0.0",
         eps,
@@ -141,7 +142,7 @@ def test_stats_group_frames_by_target_channel():
 
 
 def test_rendered_card_has_schema_front_matter_sections_numbers_and_figures(synthetic_ds):
-    path = synthetic_ds.path / "card.md"  # write_dataset rendered it
+    path = synthetic_ds.path / "card.md"  # publish_dataset rendered it
     text = path.read_text()
     fm, _, _ = cards.split_front_matter(text)
     fm = CardFrontMatter.model_validate(fm)
@@ -258,6 +259,9 @@ def test_card_without_front_matter_is_one_problem(tmp_path):
     card = tmp_path / "card.md"
     card.write_text("# no front matter\n")
     assert cards.review(card) == [f"{card}: no YAML front matter (the card must start with a line '---')"]
+    # a MotionsetsError: the CLI prints it without a traceback
+    with pytest.raises(motionsets.MotionsetsError, match="no YAML front matter"):
+        cards.split_front_matter(card.read_text(), str(card))
 
 
 def test_review_finds_the_dataset_from_the_front_matter(synthetic_ds, tmp_path, monkeypatch):

@@ -4,6 +4,9 @@ from __future__ import annotations
 
 import json
 import shutil
+import subprocess
+import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -69,7 +72,6 @@ def datasets(tmp_path):
         variation={"subjects": subjects},
         root=root,
         angle_convention=cv.UE_ADL_CONVENTION,
-        card=False,
     )
     return root, real
 
@@ -110,7 +112,6 @@ def write_synthetic(root, name, transform=lambda ch: ch):
         channels,
         make_provenance("test"),
         root=root,
-        card=False,
         variation={"layout": "ue-adl"},
     )
 
@@ -205,3 +206,37 @@ def test_targets_of_other_layouts_are_not_taken_for_ue_adl_tasks(datasets, tmp_p
     ds = motionsets.open_dataset(other, verify=False)
     assert hl.movements(ds, real_tasks=set(TASKS)) == []
     assert len(hl.movements(ds, real_tasks=set(TASKS), task_map={1: "reach_forward"})) == 3
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--real", "no-such-dataset"], "no dataset 'no-such-dataset'"),
+        (["--tasks", "juggle"], "has no right-arm movements of the tasks ['juggle']"),
+    ],
+)
+def test_command_mistakes_exit_2_with_one_message(datasets, tmp_path, capsys, args, message):
+    _root, real = datasets
+    rc = hl.main(["--real", str(real), *args, "--out", str(tmp_path / "cli")])
+    err = capsys.readouterr().err
+    assert rc == 2 and err.startswith("python -m motionsets.humanlike: error: ") and message in err
+    assert err.count("\n") == 1 and not (tmp_path / "cli").exists()
+
+
+def test_report_without_movements_of_the_tasks_is_an_error(datasets):
+    _root, real = datasets
+    with pytest.raises(hl.NoMovementsError, match=r"its tasks: reach_across, reach_forward"):
+        hl.humanlike_report(real, None, None, side="left")
+    assert issubclass(hl.NoMovementsError, motionsets.MotionsetsError)
+
+
+def test_module_runs_as_a_command_without_traceback(tmp_path):
+    p = subprocess.run(
+        [sys.executable, "-m", "motionsets.humanlike", "--real", str(tmp_path / "nowhere")],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=Path(__file__).resolve().parents[2],
+    )
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.startswith("python -m motionsets.humanlike: error: ")

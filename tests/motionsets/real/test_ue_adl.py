@@ -2,10 +2,15 @@
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
-from ue_adl_files import HEADER, real_ue_adl_dir, trial_curves, write_table, write_trial
+from ue_adl_files import HEADER, REPO, real_ue_adl_dir, trial_curves, write_table, write_trial
 
+from motionsets import MotionsetsError
 from motionsets.real import RealDataImportError, ue_adl
 
 
@@ -167,3 +172,74 @@ def test_real_database_imports_completely_and_finds_the_opposite_sign_subject():
     for e in right_reaches:
         if e.meta.task == "reach_forward":
             assert e["shoulder_flexion_deg"][-1] > e["shoulder_flexion_deg"][0], e.meta.episode_id
+
+
+def _linked_copy(db: Path, where: Path) -> Path:
+    """A database folder whose subject table and subject folders are symbolic links into ``db``."""
+    where.mkdir()
+    for item in sorted(db.iterdir()):
+        if item.is_dir() or item.name == "ADLinfo.xlsx":
+            (where / item.name).symlink_to(item.resolve(), target_is_directory=item.is_dir())
+    return where
+
+
+def test_subject_folders_that_are_symbolic_links_are_followed(fake_db, tmp_path):
+    root, _, _ = fake_db
+    direct = ue_adl.import_ue_adl(root)
+    through_links = ue_adl.import_ue_adl(_linked_copy(root, tmp_path / "linked"))
+    assert through_links.problems == [] and through_links.files_seen == 72
+    assert [e.meta.episode_id for e in through_links.episodes] == [e.meta.episode_id for e in direct.episodes]
+    assert through_links.input_sha256 == direct.input_sha256  # same files, same relative paths
+    (root / "XYZ901" / "loop").symlink_to(root, target_is_directory=True)  # a link back up is not a way down
+    looped = ue_adl.import_ue_adl(root)
+    assert looped.problems == [] and looped.files_seen == 72
+
+
+@pytest.mark.skipif(
+    real_ue_adl_dir() is None, reason="UE_ADLdatabase not present (set MOTIONSETS_UE_ADL_DIR)"
+)
+def test_real_database_through_symbolic_links_imports_completely(tmp_path):
+    result = ue_adl.import_ue_adl(_linked_copy(real_ue_adl_dir(), tmp_path / "linked"))
+    assert result.problems == []
+    assert len(result.episodes) == 481 and len({e.meta.subject for e in result.episodes}) == 12
+
+
+def test_folder_without_trial_files_is_an_error_not_an_empty_import(tmp_path):
+    write_table(tmp_path / "ADLinfo.xlsx", ["XYZ901"])  # the table alone is not a database
+    with pytest.raises(ue_adl.NoTrialFilesError, match=r"no trial files .* point --real-dir") as err:
+        ue_adl.import_ue_adl(tmp_path)
+    assert isinstance(err.value, MotionsetsError)
+
+
+@pytest.mark.parametrize("which", ["missing", "empty"])
+def test_command_mistakes_exit_2_with_one_message(tmp_path, capsys, which):
+    real_dir = tmp_path / "nowhere"
+    if which == "empty":
+        real_dir.mkdir()
+    rc = ue_adl.main(["--real-dir", str(real_dir), "--root", str(tmp_path / "d")])
+    err = capsys.readouterr().err
+    assert rc == 2
+    assert err.startswith("python -m motionsets.real.ue_adl: error: ") and err.count("\n") == 1
+    assert ("not found at" if which == "missing" else "no trial files") in err
+    assert not (tmp_path / "d").exists()  # nothing published
+
+
+def test_published_version_is_refused_before_the_import(fake_db, tmp_path, capsys):
+    root, _, _ = fake_db
+    args = ["--real-dir", str(root), "--root", str(tmp_path / "d")]
+    assert ue_adl.main(args) == 0
+    capsys.readouterr()
+    assert ue_adl.main(args) == 2
+    assert "is published and immutable" in capsys.readouterr().err
+
+
+def test_module_runs_as_a_command_without_traceback(tmp_path):
+    p = subprocess.run(
+        [sys.executable, "-m", "motionsets.real.ue_adl", "--real-dir", str(tmp_path / "nowhere")],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=REPO,
+    )
+    assert p.returncode == 2 and "Traceback" not in p.stderr
+    assert p.stderr.startswith("python -m motionsets.real.ue_adl: error: UE_ADLdatabase not found")

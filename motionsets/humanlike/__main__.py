@@ -1,0 +1,3 @@
+from motionsets.humanlike.cli import main
+
+raise SystemExit(main())

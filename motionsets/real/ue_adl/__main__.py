@@ -1,0 +1,3 @@
+from motionsets.real.ue_adl.cli import main
+
+raise SystemExit(main())
