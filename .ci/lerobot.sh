@@ -13,7 +13,7 @@ if [ ! -x "$VENV/bin/python" ]; then
     python3 -m venv "$VENV"
 fi
 # lerobot pins torch<2.11 itself; pinning both keeps the CI install the one these tests were written against.
-"$VENV/bin/pip" install -qq "lerobot==0.4.4" "torch==2.10.0" h5py matplotlib jinja2 pyyaml pydantic pytest
+"$VENV/bin/pip" install -qq "lerobot==0.4.4" "torch==2.10.0" h5py matplotlib jinja2 pyyaml pydantic threadpoolctl pytest
 # This package without its own dependencies (its torch==2.13.0 pin is the main venv's, not this one's).
 "$VENV/bin/pip" install -qq --no-deps -e .
 "$VENV/bin/python" -c "import lerobot, torch, motionsets.export; print('lerobot', lerobot.__version__, 'torch', torch.__version__)"
