@@ -30,7 +30,9 @@ from stable_baselines3.common.vec_env import DummyVecEnv
 from generators.envs.reaching_v0 import ReachingEnv
 from generators.rollout import rollout, tracking_summary
 from generators.policy_io import BUNDLED_POLICY, BUNDLED_PROVENANCE, POLICY_DIR
+from motionsets.commands import add_config_arguments, config_from_arguments
 from motionsets.store import sha256_file
+from schemas import MotionsetsError
 from schemas.layout import ArmGeometry
 from schemas.policy import PolicyProvenance, TrainConfig
 
@@ -271,10 +273,8 @@ def bundle(policy_path: Path) -> None:
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m generators.train", description=__doc__,
                                      formatter_class=argparse.RawDescriptionHelpFormatter)
-    for name, field in TrainConfig.model_fields.items():
-        if field.annotation in (int, float, str):
-            parser.add_argument(f"--{name.replace('_', '-')}", type=field.annotation, default=None,
-                                help=f"{field.description or ''} (default {field.default})")
+    add_config_arguments(parser, TrainConfig, defaults=False, skip=("learning_rate_steps", "net_arch", "arm",
+                                                                   "timing", "reward_weights", "variation"))
     parser.add_argument("--config", type=Path, help="a TrainConfig JSON file (flags override it)")
     parser.add_argument("--out", type=Path, default=Path("runs/sac"), help="run folder")
     parser.add_argument("--resume", action="store_true", help="continue from <out>/checkpoints/latest.zip")
@@ -282,10 +282,12 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--no-progress", action="store_true")
     args = parser.parse_args(argv)
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(message)s")
-    base = json.loads(args.config.read_text()) if args.config else {}
-    overrides = {name: getattr(args, name) for name in TrainConfig.model_fields
-                 if getattr(args, name, None) is not None}
-    config = TrainConfig.model_validate(base | overrides)
+    try:
+        base = json.loads(args.config.read_text()) if args.config else {}
+        config = config_from_arguments(TrainConfig, args, base)
+    except (OSError, json.JSONDecodeError, MotionsetsError) as error:  # a user's mistake: no traceback
+        print(f"error: {error}", file=sys.stderr)
+        return 2
     log.info("config: %s", json.dumps(config.model_dump(mode="json")))
     np.set_printoptions(precision=4)
     policy = run(config, args.out, resume=args.resume, progress_bar=not args.no_progress)

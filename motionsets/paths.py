@@ -8,6 +8,8 @@
   (``~/.cache/motionsets``).
 - :func:`ue_adl_dir`: the UE_ADLdatabase (real human motion capture), env ``MOTIONSETS_UE_ADL_DIR``, default
   ``<repo>/../shared/realdata/ue_adl``. It is never copied into the repository.
+- :func:`ue_adl_markers_dir`: the raw Vicon marker trajectories behind it, env ``MOTIONSETS_UE_ADL_MARKERS_DIR``,
+  default ``<repo>/../shared/realdata/ue_adl_markers``. Never copied into the repository either.
 """
 
 from __future__ import annotations
@@ -20,6 +22,7 @@ from schemas import MotionsetsError
 DATA_ROOT_ENV = "MOTIONSETS_DATA_ROOT"
 CACHE_DIR_ENV = "MOTIONSETS_CACHE_DIR"
 UE_ADL_DIR_ENV = "MOTIONSETS_UE_ADL_DIR"
+MARKERS_DIR_ENV = "MOTIONSETS_UE_ADL_MARKERS_DIR"
 
 DEFAULT_DATA_ROOT = "~/.motionsets/datasets"
 UE_ADL_URL = "https://github.com/MiaH-kin/UE_ADLdatabase"
@@ -85,4 +88,21 @@ def ue_adl_dir(explicit: str | Path | None = None) -> Path:
         f"UE_ADLdatabase not found at {path} ({where}). Download it from {UE_ADL_URL} "
         f"(git clone {UE_ADL_URL}.git) and point ${UE_ADL_DIR_ENV} at the folder holding ADLinfo.xlsx "
         "and the subject CSVs. It is never copied into this repository."
+    )
+
+
+def ue_adl_markers_dir(explicit: str | Path | None = None) -> Path:
+    """The marker folder: ``explicit``, else ``$MOTIONSETS_UE_ADL_MARKERS_DIR``, else
+    ``<repo>/../shared/realdata/ue_adl_markers``; :class:`RealDataNotFoundError` when it is not a folder."""
+    if explicit is not None:
+        where, path = "the path given", Path(explicit).expanduser()
+    elif os.environ.get(MARKERS_DIR_ENV):
+        where, path = f"${MARKERS_DIR_ENV}", Path(os.environ[MARKERS_DIR_ENV]).expanduser()
+    else:
+        where, path = "the default", REPO_ROOT.parent / "shared" / "realdata" / "ue_adl_markers"
+    if path.is_dir():
+        return path
+    raise RealDataNotFoundError(
+        f"UE_ADL marker recordings not found at {path} ({where}); point ${MARKERS_DIR_ENV} at the folder "
+        "holding one folder per subject of Vicon Nexus trajectory CSVs. They are never copied into this repository."
     )

@@ -31,6 +31,7 @@ from schemas.layout import MAX_TARGETS, ArmGeometry, RewardWeights, Target, Targ
 from schemas.manifest import Counts, DatasetManifest, FileEntry, ManifestEpisode, StorageInfo
 from schemas.policy import PolicyProvenance, TrainConfig
 from schemas.provenance import Provenance, SourceInfo
+from schemas.reach_geometry import MarkerCheckReport, ReachGeometry
 from schemas.task import ReachingTask, TaskVariation
 from schemas.variation import ReachingVariation, TrackingSummary, TwinVariation, Variation
 
@@ -58,9 +59,11 @@ __all__ = [
     "EpisodeMeta",
     "FileEntry",
     "ManifestEpisode",
+    "MarkerCheckReport",
     "MotionsetsError",
     "PolicyProvenance",
     "Provenance",
+    "ReachGeometry",
     "ReachingTask",
     "ReachingVariation",
     "RewardWeights",

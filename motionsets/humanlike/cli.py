@@ -7,14 +7,16 @@ import json
 import sys
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Literal, get_args, get_origin
+from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from motionsets.commands import add_config_arguments, config_from_arguments
 from motionsets.humanlike.models import HumanlikeReport
 from motionsets.humanlike.report import humanlike_report
 from motionsets.humanlike.segmentation import DEFAULT_TASKS
 from motionsets.store.errors import MotionsetsError
+from motionsets.threads import limit_threads
 
 PROG = "python -m motionsets.humanlike"
 DESCRIPTION = "Human-likeness report: how closely a dataset's motion resembles real human motion."
@@ -52,24 +54,17 @@ def run(config: HumanlikeConfig) -> HumanlikeReport:
 
 def parser() -> argparse.ArgumentParser:
     out = argparse.ArgumentParser(prog=PROG, description=DESCRIPTION)
-    for name, f in HumanlikeConfig.model_fields.items():
-        flag = "--" + name.replace("_", "-")
-        if f.annotation is bool:
-            out.add_argument(flag, action="store_true", help=f.description)
-        else:
-            choices = get_args(f.annotation) if get_origin(f.annotation) is Literal else None
-            out.add_argument(
-                flag, default=f.default, choices=choices, help=f"{f.description} (default: {f.default})"
-            )
+    add_config_arguments(out, HumanlikeConfig)
     return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Exit status 0 with the report written (goal failures are printed, not an error), 2 on a mistake of the
     command (no such dataset, no movement of the tasks asked for)."""
-    config = HumanlikeConfig(**vars(parser().parse_args(argv)))
-    print(json.dumps({"config": config.model_dump(mode="json")}), flush=True)
+    limit_threads()
     try:
+        config = config_from_arguments(HumanlikeConfig, parser().parse_args(argv))
+        print(json.dumps({"config": config.model_dump(mode="json")}), flush=True)
         report = run(config)
     except MotionsetsError as err:
         print(f"{PROG}: error: {err}", file=sys.stderr)

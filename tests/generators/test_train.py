@@ -35,9 +35,10 @@ def test_resume_continues_from_the_checkpoint(tmp_path):
     assert provenance["steps_trained"] >= 600
 
 
-def test_cli_rejects_bad_config(tmp_path):
-    with pytest.raises(Exception, match="total_steps"):
-        main(["--total-steps", "0", "--out", str(tmp_path)])
+def test_cli_rejects_bad_config_with_exit_2_and_one_message(tmp_path, capsys):
+    assert main(["--total-steps", "0", "--out", str(tmp_path)]) == 2
+    assert "total_steps: Input should be greater than or equal to 1" in capsys.readouterr().err
+    assert not (tmp_path / "checkpoints").exists()
 
 
 def test_learning_rate_schedule_is_piecewise_constant():

@@ -6,11 +6,12 @@ import argparse
 import json
 import sys
 from collections.abc import Sequence
-from typing import Literal, get_args, get_origin
 
+from motionsets.commands import add_config_arguments, config_from_arguments
 from motionsets.real.errors import RealDataImportError
 from motionsets.real.ue_adl.publish import UEADLConfig, run
 from motionsets.store import MotionsetsError, read_manifest
+from motionsets.threads import limit_threads
 
 PROG = "python -m motionsets.real.ue_adl"
 DESCRIPTION = (
@@ -21,24 +22,17 @@ DESCRIPTION = (
 
 def parser() -> argparse.ArgumentParser:
     out = argparse.ArgumentParser(prog=PROG, description=DESCRIPTION)
-    for name, f in UEADLConfig.model_fields.items():
-        flag = "--" + name.replace("_", "-")
-        if f.annotation is bool:
-            out.add_argument(flag, action="store_true", help=f.description)
-        else:
-            choices = get_args(f.annotation) if get_origin(f.annotation) is Literal else None
-            out.add_argument(
-                flag, default=f.default, choices=choices, help=f"{f.description} (default: {f.default})"
-            )
+    add_config_arguments(out, UEADLConfig)
     return out
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Exit status 0 when published, 1 when the input files have problems (each listed), 2 on a mistake of the
     command (no such folder, no trial files in it, a bad or already published version), in one message."""
-    config = UEADLConfig(**vars(parser().parse_args(argv)))
-    print(json.dumps({"config": config.model_dump(mode="json")}), flush=True)
+    limit_threads()
     try:
+        config = config_from_arguments(UEADLConfig, parser().parse_args(argv))
+        print(json.dumps({"config": config.model_dump(mode="json")}), flush=True)
         path = run(config)
     except RealDataImportError as err:
         print(err, file=sys.stderr)
