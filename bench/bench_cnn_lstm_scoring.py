@@ -34,7 +34,7 @@ def main() -> None:
     p.add_argument("--reference", default="onset")
     a = p.parse_args()
     torch.set_num_threads(1)
-    data = load_bench_data(a.real_dir)
+    data = load_bench_data(a.real_dir, synthetic=False)  # human-sparse: real data only
     fold = folds("human-sparse", data)[a.fold]
     fw = fold_windows(fold, 50, a.reference)
     settings = {**FULL_SETTINGS["cnn_lstm"], "threads": 1, "predict_hop": 1}

@@ -30,6 +30,17 @@ def provenance_path(policy_path: Path) -> Path:
     return policy_path.with_suffix(".provenance.json")
 
 
+def read_provenance(policy_path: Path) -> PolicyProvenance | None:
+    """The provenance file beside ``policy_path`` (None if it has none); reads JSON only, imports no torch."""
+    prov_path = provenance_path(Path(policy_path))
+    if not prov_path.is_file():
+        return None
+    try:
+        return PolicyProvenance.model_validate(json.loads(prov_path.read_text()))
+    except (json.JSONDecodeError, ValidationError) as error:
+        raise PolicyError(f"policy provenance {prov_path} is invalid:\n{error}") from error
+
+
 def load_policy(policy_path: Path, expected_observation_size: int):
     """The SAC policy in ``policy_path`` and its provenance (as a dict; ``None`` if it has no provenance file).
 
@@ -42,13 +53,9 @@ def load_policy(policy_path: Path, expected_observation_size: int):
         raise PolicyError(f"policy file {policy_path} does not exist")
     if not zipfile.is_zipfile(policy_path):
         raise PolicyError(f"policy file {policy_path} is not a stable-baselines3 zip (corrupt or another format)")
-    provenance = None
+    provenance = read_provenance(policy_path)
     prov_path = provenance_path(policy_path)
-    if prov_path.is_file():
-        try:
-            provenance = PolicyProvenance.model_validate(json.loads(prov_path.read_text()))
-        except (json.JSONDecodeError, ValidationError) as error:
-            raise PolicyError(f"policy provenance {prov_path} is invalid:\n{error}") from error
+    if provenance is not None:
         digest = sha256_file(policy_path)
         if digest != provenance.policy_sha256:
             raise PolicyError(

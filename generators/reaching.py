@@ -22,7 +22,8 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from generators.layouts import resolve_layout
-from generators.policy_io import BUNDLED_POLICY
+from generators.policy_io import BUNDLED_POLICY, read_provenance
+from generators.quality import PoorQualityError, assess, training_distribution_problems
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.commands import command_line
 from motionsets.episode import Episode
@@ -35,7 +36,8 @@ from schemas import ArtifactValidationError, EpisodeMeta, MotionsetsError
 from schemas.layout import ArmGeometry, TargetLayout, Timing
 from schemas.policy import TrainConfig
 from schemas.task import ReachingTask
-from schemas.variation import ReachingVariation, TrackingSummary
+from schemas.quality import QualityThresholds
+from schemas.variation import ReachingVariation
 
 log = logging.getLogger("generators.reaching")
 
@@ -58,6 +60,10 @@ class ReachingConfig(BaseModel):
     train_steps: int | None = Field(None, ge=1, description="train a fresh policy for this many steps first")
     version: str = Field(DATASET_VERSION, description="semantic version of the dataset to write")
     dataset_id: str | None = Field(None, description="default: reaching-<layout>-h<height>[-arm<hash>]")
+    thresholds: QualityThresholds = Field(default_factory=QualityThresholds)
+    keep_poor_quality: bool = Field(
+        False, description="publish a dataset below the quality thresholds, marked as such in its manifest and card"
+    )
 
     @field_validator("version")
     @classmethod
@@ -126,12 +132,37 @@ def split_movements(record, rep: int, layout: TargetLayout) -> list[Episode]:
     return episodes
 
 
+def policy_path_of(config: ReachingConfig) -> Path:
+    return Path(config.policy) if config.policy else BUNDLED_POLICY
+
+
+def policy_train_config(config: ReachingConfig) -> TrainConfig | None:
+    """How the policy the dataset will come from was trained (None: unknown, it has no provenance)."""
+    if config.train_steps is not None:
+        return train_config_of(config)
+    provenance = read_provenance(policy_path_of(config))
+    return provenance.config if provenance is not None else None
+
+
+def train_config_of(config: ReachingConfig) -> TrainConfig:
+    return TrainConfig(total_steps=config.train_steps, seed=config.seed)
+
+
 def preflight(config: ReachingConfig, out: Path | None) -> Path:
     """What the parsed config cannot say by itself, checked before any work: where the dataset goes (a valid,
-    unused id and version in a writable root) and that the policy file exists. Returns the dataset's folder."""
+    unused id and version in a writable root), that the policy file exists, and that the task lies inside the
+    policy's training distribution (unless a poor dataset is to be kept). Returns the dataset's folder."""
     folder = check_publishable(config.resolved_dataset_id, config.version, out)
     if config.train_steps is None and config.policy is not None and not Path(config.policy).is_file():
         raise ValueError(f"--policy {config.policy}: no such file")
+    if config.thresholds.require_training_distribution and not config.keep_poor_quality:
+        outside = training_distribution_problems(config.task, policy_train_config(config))
+        if outside:
+            lines = "\n".join(f"  - {p}" for p in outside)
+            raise PoorQualityError(
+                f"the task lies outside the policy's training distribution, nothing written:\n{lines}\n"
+                "Use a policy trained for it, or publish anyway, marked as such, with --keep-poor-quality."
+            )
     return folder
 
 
@@ -146,10 +177,10 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
     if config.train_steps is not None:
         from generators.train import run as train_policy
 
-        policy_path = train_policy(TrainConfig(total_steps=config.train_steps, seed=config.seed),
-                                   (out or Path("runs")) / f"policy-{config.train_steps}", progress_bar=True)
+        policy_path = train_policy(train_config_of(config), (out or Path("runs")) / f"policy-{config.train_steps}",
+                                   progress_bar=True)
     else:
-        policy_path = Path(config.policy) if config.policy else BUNDLED_POLICY
+        policy_path = policy_path_of(config)
     from generators.envs.reaching_v0 import OBSERVATION_SIZE
 
     policy, policy_provenance = load_policy(policy_path, expected_observation_size=OBSERVATION_SIZE)
@@ -157,6 +188,8 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
     records = rollout(DeterministicActor(policy), make_envs(config), seeds=config.seeds)
     episodes = [ep for rep, record in enumerate(records) for ep in split_movements(record, rep, task.layout)]
     summary = tracking_summary(records)
+    quality = assess(episodes, task, policy_train_config(config), config.thresholds,
+                     mean_palm_err_deg=summary["mean_palm_err_deg"], keep=config.keep_poor_quality)
 
     provenance = make_provenance(
         command=command or command_line(PROG, {"--height": f"{task.desk_height_m:.2f}"}),
@@ -170,12 +203,7 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
         episodes=episodes,
         channels=specs(SYNTHETIC_CHANNELS),
         provenance=provenance,
-        variation=ReachingVariation(
-            **dict(task),
-            tracking=TrackingSummary(
-                **{k: round(v, 4) for k, v in summary.items() if k != "per_target_mean_error_cm"}
-            ),
-        ),
+        variation=ReachingVariation(**dict(task), quality=quality),
         description=(
             f"Synthetic right-arm reaching, layout {task.layout.name} at a {task.desk_height_m:.2f} m desk, "
             f"{config.reps} repetitions, rolled out deterministically from a SAC policy in MuJoCo at 100 Hz."
@@ -184,6 +212,10 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
         root=out,
     )
     print_summary(path, summary, len(episodes), sum(ep.n_frames for ep in episodes), time.perf_counter() - started)
+    if quality.problems:
+        print("  KEPT ALTHOUGH BELOW THE QUALITY THRESHOLDS (its manifest and card say so):")
+        for problem in quality.problems:
+            print(f"    - {problem}")
     return path
 
 
@@ -214,6 +246,7 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--train-steps", type=int, help=fields["train_steps"].description)
     parser.add_argument("--version", default=fields["version"].default, help=fields["version"].description)
     parser.add_argument("--dataset-id", help=fields["dataset_id"].description)
+    parser.add_argument("--keep-poor-quality", action="store_true", help=fields["keep_poor_quality"].description)
     return parser
 
 
@@ -234,6 +267,7 @@ def parse_config(args: argparse.Namespace) -> ReachingConfig:
                 "train_steps": args.train_steps,
                 "version": args.version,
                 "dataset_id": args.dataset_id,
+                "keep_poor_quality": args.keep_poor_quality,
             }
         )
     except ValidationError as error:
@@ -246,7 +280,7 @@ def command_of(args: argparse.Namespace) -> str:
     given = {
         "--layout": args.layout, "--reps": args.reps, "--arm": args.arm, "--seed": args.seed,
         "--policy": args.policy, "--train-steps": args.train_steps, "--version": args.version,
-        "--dataset-id": args.dataset_id,
+        "--dataset-id": args.dataset_id, "--keep-poor-quality": args.keep_poor_quality,
     }
     options = {"--height": f"{args.height:.2f}"}
     options |= {flag: value for flag, value in given.items()

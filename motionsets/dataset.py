@@ -43,7 +43,7 @@ class _H5Source:
 
     def __init__(self, path: Path):
         self.path = path
-        self._file = None
+        self._file: h5py.File | None = None
         self._arrays: dict[tuple[str, str], np.ndarray] = {}
 
     def read(self, episode_id: str, channel: str) -> np.ndarray:
@@ -52,11 +52,12 @@ class _H5Source:
         if arr is None:
             if self._file is None:
                 self._file = h5py.File(self.path, "r")
+            file = self._file
             try:
                 # h5py's low-level calls: a third of the time of f[...][()] per dataset, which counts when
                 # a dataset has thousands of short episodes.
                 dset = h5py.h5d.open(
-                    self._file.id, H5_CHANNEL_TEMPLATE.format(episode_id=episode_id, channel=channel).encode()
+                    file.id, H5_CHANNEL_TEMPLATE.format(episode_id=episode_id, channel=channel).encode()
                 )
             except KeyError:
                 raise KeyError(f"{self.path}: no {channel!r} in episode {episode_id!r}") from None
@@ -124,6 +125,10 @@ class Dataset:
             for m in metas
         ]
 
+    def _metas(self) -> list[ManifestEpisode]:
+        """The manifest entries of this view's episodes (a loaded episode's ``meta`` is its manifest entry)."""
+        return [e.meta for e in self.episodes]  # type: ignore[misc]
+
     # -- identity --------------------------------------------------------------------------------------------
     @property
     def dataset_id(self) -> str:
@@ -141,7 +146,7 @@ class Dataset:
     @property
     def n_frames(self) -> int:
         """Frames in this view."""
-        return sum(e.meta.n_frames for e in self.episodes)
+        return sum(e.n_frames for e in self.episodes)
 
     def __len__(self) -> int:
         return len(self.episodes)
@@ -237,7 +242,7 @@ class Dataset:
             members = {m for s in names for m in splits[s]}
         kept = [
             m
-            for m in (e.meta for e in self.episodes)
+            for m in self._metas()
             if all(getattr(m, k) in accepted for k, accepted in criteria.items())
             and (members is None or m.episode_id in members)
             and (where is None or where(m))

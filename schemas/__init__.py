@@ -23,7 +23,7 @@ from schemas._base import (
     load_artifact,
     read_json_artifact,
 )
-from schemas.benchmark import BenchmarkResult, DatasetRef
+from schemas.benchmark import BenchmarkResult, DatasetRef, Metric, read_benchmark_result, upgrade_v1
 from schemas.card import SIZE_CATEGORIES, CardFrontMatter, ConfigEntry, DataFilesEntry, size_category
 from schemas.channel import KNOWN_UNITS, UNIT_SUFFIXES, ChannelSpec, unit_from_name
 from schemas.episode import EpisodeMeta
@@ -33,7 +33,8 @@ from schemas.policy import PolicyProvenance, TrainConfig
 from schemas.provenance import Provenance, SourceInfo
 from schemas.reach_geometry import MarkerCheckReport, ReachGeometry
 from schemas.task import ReachingTask, TaskVariation
-from schemas.variation import ReachingVariation, TrackingSummary, TwinVariation, Variation
+from schemas.quality import DatasetQuality, QualityThresholds
+from schemas.variation import ReachingVariation, TwinVariation, Variation
 
 __all__ = [
     "CHANNEL_NAME_PATTERN",
@@ -55,14 +56,17 @@ __all__ = [
     "Counts",
     "DataFilesEntry",
     "DatasetManifest",
+    "DatasetQuality",
     "DatasetRef",
     "EpisodeMeta",
     "FileEntry",
     "ManifestEpisode",
     "MarkerCheckReport",
+    "Metric",
     "MotionsetsError",
     "PolicyProvenance",
     "Provenance",
+    "QualityThresholds",
     "ReachGeometry",
     "ReachingTask",
     "ReachingVariation",
@@ -75,16 +79,17 @@ __all__ = [
     "TargetLayout",
     "TaskVariation",
     "Timing",
-    "TrackingSummary",
     "TrainConfig",
     "TwinVariation",
     "Variation",
     "check_schema_version",
     "dump_json",
     "load_artifact",
+    "read_benchmark_result",
     "read_json_artifact",
     "size_category",
     "unit_from_name",
+    "upgrade_v1",
 ]
 
 

@@ -11,27 +11,17 @@ from typing import Annotated, Any, Literal
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Tag
 
 from schemas.layout import ArmGeometry, TargetLayout, Timing
+from schemas.quality import DatasetQuality
 from schemas.task import ReachingTask
 
 VARIATION_SCHEMA_VERSION = "1.0.0"
 
 
-class TrackingSummary(BaseModel):
-    """How closely the fingertip followed the moving point over the whole dataset."""
-
-    model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
-
-    mean_error_cm: float = Field(ge=0, description="mean fingertip-to-point distance")
-    p95_error_cm: float = Field(ge=0, description="95th percentile of that distance")
-    max_target_mean_error_cm: float = Field(ge=0, description="the worst target's mean distance")
-    mean_palm_err_deg: float = Field(ge=0, description="mean angle of the palm normal from straight down")
-
-
 class ReachingVariation(ReachingTask):
-    """A dataset of the main command: its task (desk height, layout, arm, timing) and its tracking."""
+    """A dataset of the main command: its task (desk height, layout, arm, timing) and its quality."""
 
     kind: Literal["reaching"] = "reaching"
-    tracking: TrackingSummary
+    quality: DatasetQuality
 
 
 class TwinVariation(BaseModel):

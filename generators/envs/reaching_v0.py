@@ -25,6 +25,14 @@ from schemas.layout import ArmGeometry, RewardWeights, Target, TargetLayout, Tim
 from schemas.task import ReachingTask, TaskVariation, reach_problems
 
 OBSERVATION_SIZE = 42
+# The "free points" episodes of training (UE_ADL-like reaches from near the body, see _random_free_points): where
+# the start lies, how far the targets go (fraction of the reach, times FREE_POINTS_SPREAD), and their rise.
+FREE_POINTS_CENTRE_FORWARD_M = (0.15, 0.35)
+FREE_POINTS_CENTRE_LEFT_M = (-0.25, 0.1)
+FREE_POINTS_REACH_FRACTION = (0.3, 0.95)
+FREE_POINTS_SPREAD = 0.7
+FREE_POINTS_RISE_M = (0.0, 0.15)
+FREE_POINTS_AZIMUTH_DEG = (-40.0, 80.0)
 LOOKAHEAD_S = (0.1, 0.2)
 # Fixed observation scales (so the policy file needs no running statistics): errors are amplified because the
 # policy must resolve millimetres.
@@ -211,19 +219,20 @@ class ReachingEnv(gym.Env):
     def _random_free_points(rng: np.random.Generator, arm: ArmGeometry) -> TargetLayout:
         """A start near the body and targets anywhere in front: forward and across reaches, as in UE_ADL."""
         reach = arm.reach_m
-        centre_forward = float(rng.uniform(0.15, 0.35))
-        centre_left = float(rng.uniform(-0.25, 0.1))
+        centre_forward = float(rng.uniform(*FREE_POINTS_CENTRE_FORWARD_M))
+        centre_left = float(rng.uniform(*FREE_POINTS_CENTRE_LEFT_M))
         targets = []
         for target_id in range(1, 4):
-            angle = rng.uniform(-math.radians(40), math.radians(80))  # from the right to across the body
-            distance = rng.uniform(0.3, 0.95) * reach
+            # from the right to across the body
+            angle = rng.uniform(math.radians(FREE_POINTS_AZIMUTH_DEG[0]), math.radians(FREE_POINTS_AZIMUTH_DEG[1]))
+            distance = rng.uniform(*FREE_POINTS_REACH_FRACTION) * reach
             targets.append(
                 Target(
                     id=target_id,
                     offset_m=(
-                        float(distance * math.cos(angle) * 0.7),
-                        float(distance * math.sin(angle) * 0.7),
-                        float(rng.uniform(0.0, 0.15)),
+                        float(distance * math.cos(angle) * FREE_POINTS_SPREAD),
+                        float(distance * math.sin(angle) * FREE_POINTS_SPREAD),
+                        float(rng.uniform(*FREE_POINTS_RISE_M)),
                     ),
                 )
             )

@@ -17,6 +17,7 @@ from collections.abc import Mapping
 import numpy as np
 
 from motionsets.conventions import fingertip_position
+from motionsets.store.errors import MotionsetsError
 
 __all__ = [
     "MetricInputError",
@@ -28,7 +29,7 @@ __all__ = [
 ]
 
 
-class MetricInputError(ValueError):
+class MetricInputError(MotionsetsError, ValueError):
     """Predictions or targets that cannot be scored (NaN/inf, shapes that do not match, empty)."""
 
 

@@ -27,6 +27,7 @@ from typing import Any, ClassVar
 import numpy as np
 
 from motionsets.bench.windows import Windows
+from motionsets.store.errors import MotionsetsError
 
 __all__ = [
     "CNNLSTM",
@@ -46,7 +47,7 @@ __all__ = [
 MODELS: dict[str, type[BenchModel]] = {}
 
 
-class ModelError(ValueError):
+class ModelError(MotionsetsError, ValueError):
     """A model refused its input (channels that differ from training, empty windows) or produced NaN."""
 
 

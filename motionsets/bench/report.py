@@ -1,6 +1,8 @@
 """Render the leaderboard: Markdown tables from the result records, and the study's four figures.
 
-Every number shown is read from the records (``results/*.json``) or the cached predictions (``cache/*.npz``).
+Every number shown is read from the records (``results/*.json``), the cached predictions (``cache/*.npz``), the
+real data read for the run, or the manifests of the synthetic datasets the records name (when the store has
+those exact versions); a statement none of them supports is not made.
 """
 
 from __future__ import annotations
@@ -12,12 +14,20 @@ from typing import Any
 
 import numpy as np
 
-from motionsets.bench.scenarios import SCENARIOS, BenchData
-from schemas import BenchmarkResult
+from motionsets.bench.data import HAND_PER_HEIGHT, manifests_of, variation_of
+from motionsets.bench.scenarios import REAL_TASKS, SCENARIOS, SPARSE_TASK, TWIN_PREFIX, BenchData
+from motionsets.channels import TIME
+from motionsets.conventions import SIM_CONVENTION
+from schemas import DatasetManifest, DatasetRef
+from schemas.benchmark import BenchmarkResult, Metric
 
 __all__ = ["render"]
 
 BEST_MODEL = "cnn_lstm"
+#: The study's mean elbow RMSE of its CNN-LSTM (Biomimetics 2023, see DEVELOPERS.md), for the headline ratio.
+STUDY_RMSE_DEG = {"human-avg": 4.03, "drl": 5.14}
+#: Figures drawn from the cached predictions (``cache/``, not committed).
+CACHE_FIGURES = ("fig7_curves", "fig9_polar_reaching_error")
 SCENARIO_ORDER = list(SCENARIOS)
 MODEL_LABEL = {"mean_posture": "mean posture", "ridge": "ridge", "mlp": "MLP", "rbf": "RBF network",
                "cnn_lstm": "CNN-LSTM", "ensemble": "ensemble (ridge+MLP+CNN-LSTM)"}
@@ -25,19 +35,22 @@ SCEN_COLOR = {"human-avg": "#1f77b4", "drl": "#d62728", "human-sparse": "#7f7f7f
               "hybrid-all": "#9467bd", "synthetic-circle8": "#ff7f0e"}
 
 
-def _fmt(m: dict[str, float], k: str, nd: int = 2) -> str:
-    return f"{m[k]:.{nd}f}" if k in m else "—"
+def _fmt(m: dict[str, Metric], k: str, nd: int = 2) -> str:
+    return f"{m[k].mean:.{nd}f}" if k in m else "—"
 
 
-def _pm(m: dict[str, float], k: str) -> str:
+def _pm(m: dict[str, Metric], k: str) -> str:
     if k not in m:
         return "—"
-    return f"{m[k]:.2f} ± {m.get(k + '_std_subjects', 0):.2f} ({m.get(k + '_std_seeds', 0):.2f})"
+    return f"{m[k].mean:.2f} ± {m[k].std_subjects:.2f} ({m[k].std_seeds:.2f})"
 
 
-def _per_key(m: dict[str, float], metric: str) -> dict[str, float]:
-    pre = metric + "@"
-    return {k[len(pre):]: v for k, v in m.items() if k.startswith(pre) and ">" not in k}
+def _per_key(m: dict[str, Metric], metric: str) -> dict[str, float]:
+    return dict(m[metric].per_subject) if metric in m else {}
+
+
+def _rmse(rec: BenchmarkResult) -> float:
+    return rec.metrics["elbow_rmse_deg"].mean if "elbow_rmse_deg" in rec.metrics else np.inf
 
 
 def _by(results: dict[str, BenchmarkResult]):
@@ -70,7 +83,7 @@ def _fig_per_subject(by, ref: str, marked: dict[str, str], path: Path) -> bool:
         per = _per_key(rec, "elbow_rmse_deg")
         x = np.arange(len(subjects)) + (i - (len(bars) - 1) / 2) * w
         ax.bar(x, [per.get(k, np.nan) for k in subjects], w, color=colors.get((s, m), SCEN_COLOR.get(s)),
-               label=f"{s}, {MODEL_LABEL.get(m, m)} (mean {rec['elbow_rmse_deg']:.2f})")
+               label=f"{s}, {MODEL_LABEL.get(m, m)} (mean {rec['elbow_rmse_deg'].mean:.2f})")
     ax.set_xticks(np.arange(len(subjects)), [k + (" †" if k in marked else "") for k in subjects], rotation=45,
                   ha="right")
     ax.set_ylabel("elbow RMSE (deg, mean of 2 joints)")
@@ -94,12 +107,8 @@ def _fig_cross_subject(by, ref: str, path: Path) -> bool:
     data = {}
     for s in scen:
         m = by[(s, BEST_MODEL, ref)].metrics
-        g = defaultdict(list)
-        for k, v in m.items():
-            if k.startswith("elbow_rmse_deg@") and ">" in k:
-                tr, _ = k[len("elbow_rmse_deg@"):].split(">")
-                g[tr].append(v)
-        data[s] = g
+        cross = m["elbow_rmse_deg"].cross_subject if "elbow_rmse_deg" in m else {}
+        data[s] = {train: list(tests.values()) for train, tests in cross.items()}
     trains = sorted(data[scen[0]])
     fig, ax = plt.subplots(figsize=(max(6, 0.9 * len(trains) + 2), 3.8))
     w = 0.8 / len(scen)
@@ -231,7 +240,7 @@ def _table(by, ref: str) -> list[str]:
              "| --- | --- | --- | --- | --- | --- | --- | --- |"]
     for s in SCENARIO_ORDER:
         rows = [(m, rec) for (sc, m, r), rec in by.items() if sc == s and r == ref]
-        rows.sort(key=lambda x: x[1].metrics.get("elbow_rmse_deg", np.inf))
+        rows.sort(key=lambda x: _rmse(x[1]))
         for m, rec in rows:
             mm = rec.metrics
             lines.append(f"| {s} | {MODEL_LABEL.get(m, m)} | {_pm(mm, 'elbow_rmse_deg')} | "
@@ -241,16 +250,81 @@ def _table(by, ref: str) -> list[str]:
     return lines
 
 
-def _hop_note(cfg: Any) -> str:
-    """How the CNN-LSTM was scored, from the settings the records were made with."""
-    hop = int(cfg.settings("cnn_lstm").get("predict_hop", 1))
-    if hop == 1:
+def _recorded(results: dict[str, BenchmarkResult], key: str) -> list:
+    """The distinct values of ``config[key]`` over the records, in order."""
+    got = [r.config.get(key) for r in results.values()]
+    return [v for i, v in enumerate(got) if v is not None and v not in got[:i]]
+
+
+def _one(values: list, what: str) -> str:
+    return str(values[0]) if len(values) == 1 else f"{what} {', '.join(map(str, values))} (records differ)"
+
+
+def _sample_rate_hz(data: BenchData) -> float | None:
+    dts = [np.median(np.diff(np.asarray(e.channels[TIME]))) for e in data.real if len(e.channels[TIME]) > 1]
+    return float(1.0 / np.median(dts)) if dts else None
+
+
+def _hop_note(results: dict[str, BenchmarkResult], windows: list) -> str:
+    """How the CNN-LSTM was scored, from the settings its records were made with."""
+    hops = sorted({int((r.config.get("settings") or {}).get("predict_hop", 1)) for r in results.values()
+                   if r.model == BEST_MODEL})
+    if hops in ([], [1]) or len(hops) > 1 or len(windows) != 1:
         return ""
+    hop, window = hops[0], int(windows[0])
     return (f" The CNN-LSTM is scored with a hop of {hop}: its network runs on one window every {hop} samples "
             "and each sample's prediction is read at its own step inside that window, so it sees "
-            f"{cfg.window - hop + 1} to {cfg.window} samples (`bench/bench_cnn_lstm_scoring.py`, hop 10 on a "
-            "human-sparse fold: RMSE equal to 0.001 deg, predictions within 0.05 deg of the exact windowed ones, "
-            "10x less computation).")
+            f"{window - hop + 1} to {window} samples (`bench/bench_cnn_lstm_scoring.py` compares that with one "
+            "window per sample; its last output is in `bench/results/cnn_lstm_scoring.txt`).")
+
+
+def _twin_lines(refs: list[DatasetRef], manifests: dict[str, DatasetManifest], make: str) -> list[str]:
+    """What the twins the records used are, from their manifests (the generator's own description, variation
+    and provenance); only how many there are when the store lacks those versions (``make`` makes them)."""
+    if not refs:
+        return []
+    head = f"- Synthetic twins (the {len(refs)} `reaching-ue-adl-<subject>` above)"
+    found = [manifests[str(r)] for r in refs if str(r) in manifests]
+    if not found:
+        return [head + ": their manifests are not in this store, so what they are made of is not described here "
+                f"(`{make}` makes them; then re-render).", ""]
+    one = found[0]
+    text = (head + f", made by `{one.provenance.command}` (for {one.dataset_id}@{one.version}; one run per "
+            f"subject). Its manifest says: \"{one.description}\"")
+    starts = [(variation_of(m).get("geometry") or {}).get("start_m") for m in found]
+    starts = np.array([x for x in starts if x is not None], dtype=float)
+    if starts.size:
+        ahead, below = np.median(starts[:, 0]), -np.median(starts[:, 2])
+        text += (f" Their start puts the fingertip {ahead:.2f} m ahead of the shoulder and {100 * below:.0f} cm "
+                 f"below it (median of `variation.geometry.start_m` over {len(starts)} twin(s)).")
+    tracking: dict[str, list[float]] = defaultdict(list)
+    for m in found:
+        for task, cm in (variation_of(m).get("final_tracking_error_cm") or {}).items():
+            tracking[task].append(float(cm))
+    if tracking:
+        text += " Final tracking error (median over the twins): " + ", ".join(
+            f"{np.median(v):.1f} cm ({task})" for task, v in sorted(tracking.items())) + "."
+    sources = {e.source for m in found for e in m.episodes}
+    if sources == {"synthetic"}:
+        text += " Every episode of theirs is synthetic: the drl scenario never trains on a human angle."
+    return [text, ""]
+
+
+def _data_lines(results: dict[str, BenchmarkResult], data: BenchData) -> list[str]:
+    """The exact dataset versions the records name, and what the synthetic ones are (from their manifests)."""
+    refs = {str(r): r for rec in results.values() for r in rec.train_data + rec.test_data}
+    twins = [r for k, r in sorted(refs.items()) if r.dataset_id.startswith(TWIN_PREFIX)]
+    others = [k for k, r in sorted(refs.items()) if r not in twins]
+    manifests = manifests_of(list(refs.values()))
+    twin_versions = ", ".join(sorted({r.version for r in twins}))
+    listed = others + ([f"{len(twins)} twins `reaching-ue-adl-<subject>` @ {twin_versions}"] if twins else [])
+    lines = [f"- Dataset versions the records were made with: {', '.join(listed)}.", ""] if listed else []
+    lines += _twin_lines(twins, manifests, data.twins_command)
+    for k in others:
+        if k in manifests and k != str(data.real_ref):
+            m = manifests[k]
+            lines += [f"- {k}: {m.description.rstrip('.')} (made by `{m.provenance.command}`).", ""]
+    return lines
 
 
 def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, str], failed: dict[str, str],
@@ -262,53 +336,49 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
     out = Path(out)
     by = _by(results)
     refs = [r for r in cfg.references if any(k[2] == r for k in by)]
+    quick = any(_recorded(results, "quick")) or cfg.quick
     lines = ["# Elbow-from-shoulder benchmark: leaderboard", "",
-             (f"Generated by `python -m motionsets.bench.leaderboard{' --quick' if cfg.quick else ''}` "
+             (f"Generated by `python -m motionsets.bench.leaderboard{' --quick' if quick else ''}` "
              f"from {len(results)} result record(s) in `results/` (one JSON per scenario x model x reference, "
              "schema `BenchmarkResult`). Do not edit by hand."), ""]
     n_sub = len(data.subjects)
+    rate = _sample_rate_hz(data)
+    hz = f"{rate:.0f} Hz" if rate else "unknown rate"
+    seeds = [r.seeds for r in results.values()]
+    seeds = [v for i, v in enumerate(seeds) if v not in seeds[:i]] or [cfg.seeds]
+    windows = _recorded(results, "window") or [cfg.window]
+    seconds = f" ({windows[0] / rate:.1f} s at {hz})" if rate and len(windows) == 1 else ""
+    sign = {k: v for w in _recorded(results, "sign_corrected") for k, v in w.items()} or data.sign_corrected
     lines += ["## What was run (the study's protocol, adapted)", "",
-              (f"- Real data: {data.real_ref}, {len(data.real)} right-arm trials of tasks reach_forward and "
-              f"reach_across from {n_sub} subject(s) ({', '.join(data.subjects)}), 100 Hz, onset to offset; "
-              "angles converted to the simulator's convention (motionsets-arm-v1)."),
-              (f"- Seeds: {cfg.seeds}; window {cfg.window} samples (0.5 s at 100 Hz) of the 3 shoulder angles -> the "
-              "2 elbow angles at the window's last sample; every sample of every test trial is scored."
-              + _hop_note(cfg)),
+              (f"- Real data: {data.real_ref}, {len(data.real)} right-arm trials of tasks "
+              f"{' and '.join(REAL_TASKS)} from {n_sub} subject(s) ({', '.join(data.subjects)}), {hz}, onset to offset; "
+              f"angles converted to the simulator's convention ({SIM_CONVENTION})."),
+              (f"- Seeds: {_one(seeds, 'seeds')}; window {_one(windows, 'windows')} samples{seconds} of the 3 "
+              "shoulder angles -> the 2 elbow angles at the window's last sample; every sample of every test trial "
+              "is scored." + _hop_note(results, windows)),
               ("- RMSE is the mean of the per-joint RMSEs (elbow flexion, forearm pronation), averaged per test "
               "subject over seeds, then over subjects; ± is the std over subjects, (…) the std over seeds. "
               "r is Pearson's per joint. The reaching error is the distance between the fingertips computed "
               "by forward kinematics from the measured shoulder + predicted elbow and measured shoulder + "
               "measured elbow, at the end of each reach, with the subject's upper-arm and forearm lengths "
-              "(ADLinfo.xlsx) and a hand of 0.108 x height."),
+              f"(ADLinfo.xlsx) and a hand of {HAND_PER_HEIGHT} x height."),
               ("- Two angle references: **absolute** angles, and angles **referenced to movement onset** (inputs and "
               "outputs minus their value at the trial's first sample: a prosthesis knows its own elbow angle "
               "when a reach starts; the reaching error adds the measured onset elbow angle back)."),
               ""]
-    if data.sign_corrected:
-        lines += [(f"- Sign anomalies: {', '.join(f'{s} ({c})' for s, c in data.sign_corrected.items())} read with "
+    if sign:
+        lines += [(f"- Sign anomalies: {', '.join(f'{s} ({c})' for s, c in sign.items())} read with "
                   "the opposite sign to every other subject; the importer negates them (its default, "
                   "`anomalies='correct'`) and the benchmark uses the corrected angles, keeping the subject in "
                   "training and test."), ""]
-    if data.twins:
-        versions = sorted({str(ref.version) for ref, _ in data.twins.values()})
-        lines += [(f"- Synthetic twins (`reaching-ue-adl-<subject>` @ {', '.join(versions)}, made by "
-                  "`python -m generators.twins`): the simulated arm with each subject's measured segment lengths, "
-                  "driven by the bundled SAC policy, reaching the protocol's forward and across targets in the "
-                  "subject's own mean movement time. What they take from the real data is the task, not a "
-                  "motion: segment lengths, movement times, the protocol's elbow angles at the targets and the "
-                  "across azimuth (medians of the 12 subjects), and, from version 1.1.0, the start posture "
-                  "(the median onset posture of the 12 subjects, the tested subject among them). No human "
-                  "angle trajectory is used; the DRL-Model never sees one. In the simulator that start posture puts the "
-                  "fingertip about 0.6 m ahead of the shoulder and only a few cm below it (the estimated ue-adl-v1 "
-                  "convention, and a fixed simulated shoulder without trunk or scapula, are the likely reasons), so "
-                  "the twins' table lies near shoulder height and their fingertip path is shorter than the real "
-                  "one; they hold the forearm about 40 deg more pronated than people (the policy's palm-down "
-                  "reward term), which dominates their absolute-angle error."), ""]
+    lines += _data_lines(results, data)
     lines += ["| scenario | what | ", "| --- | --- |"]
     lines += [f"| {s} | {d} |" for s, d in SCENARIOS.items()]
+    other_task = [t for t in REAL_TASKS if t != SPARSE_TASK]
     lines += ["", ("Human-Sparse mirrors the study's sparse model (targets 1,3,5,7 of 8): one subject, one trial of "
-              "one of the two tasks (reach_forward; its trial 2 is the validation part), tested on each other "
-              "subject; Hybrid adds that subject's synthetic twin for the task left out (reach_across). "
+              f"one task ({SPARSE_TASK}; its trial 2 is the validation part), tested on each other subject; Hybrid "
+              "adds that subject's synthetic twin for the task left out "
+              f"({', '.join(other_task)}). "
               "Human-Avg is leave one subject out: trials 1-4 of the other subjects train, their trial 5 "
               "validates (early stopping), every trial of the left-out subject tests."), ""]
     for n in data.notes:
@@ -316,10 +386,9 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
     if results:
         total = sum(r.duration_s for r in results.values())
         lines.append(f"- compute: the {len(results)} records' jobs took {total / 60:.1f} min in all (the sum of "
-                     "their `duration_s`, i.e. a run from scratch; folds and seeds fitted in parallel worker "
-                     "processes, one torch thread each)")
+                     "their `duration_s`, i.e. a run from scratch)")
     if skipped:
-        lines += ["", "## Skipped", ""] + [f"- **{k}**: {v}" for k, v in skipped.items()]
+        lines += ["", "## Skipped", ""] + [f"- {v}" for v in skipped.values()]  # each names its scenario
     ran = {k[0] for k in by}
     not_run = [s for s in cfg.scenarios if s not in ran and s not in skipped and s not in failed]
     if not_run:
@@ -337,12 +406,13 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
     for ref in refs:
         ha, drl = by.get(("human-avg", BEST_MODEL, ref)), by.get(("drl", BEST_MODEL, ref))
         if ha and drl:
-            ratio = drl.metrics["elbow_rmse_deg"] / ha.metrics["elbow_rmse_deg"]
-            lines.append(f"- {ref}: DRL-Model / Human-Avg-Model RMSE = {drl.metrics['elbow_rmse_deg']:.2f} / "
-                         f"{ha.metrics['elbow_rmse_deg']:.2f} = **{ratio:.2f}** (study: 5.14 / 4.03 = 1.28)")
+            a, b = _rmse(ha), _rmse(drl)
+            study_a, study_b = STUDY_RMSE_DEG["human-avg"], STUDY_RMSE_DEG["drl"]
+            lines.append(f"- {ref}: DRL-Model / Human-Avg-Model RMSE = {b:.2f} / {a:.2f} = **{b / a:.2f}** "
+                         f"(study: {study_b:.2f} / {study_a:.2f} = {study_b / study_a:.2f})")
         hall = by.get(("hybrid-all", BEST_MODEL, ref))
         if ha and hall:
-            a, b = ha.metrics["elbow_rmse_deg"], hall.metrics["elbow_rmse_deg"]
+            a, b = _rmse(ha), _rmse(hall)
             lines.append(f"- {ref}: Hybrid-all (human-avg + twins) / Human-Avg-Model RMSE = {b:.2f} / {a:.2f} = "
                          f"**{b / a:.2f}** (below 1 would mean the twins help even when real data is plentiful)")
         sp, hy = by.get(("human-sparse", BEST_MODEL, ref)), by.get(("hybrid", BEST_MODEL, ref))
@@ -358,7 +428,7 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
                 lines.append(f"| mean | {np.mean([a[s] for s in common]):.2f} | {np.mean([b[s] for s in common]):.2f} "
                              f"| {np.mean(imp):+.1f}% ({sum(i > 0 for i in imp)}/{len(imp)} better) |")
     # figures
-    figs = []
+    figs, kept = [], []
     fig_dir = out / "figures"
     for ref in refs:
         for name, fn, args in (
@@ -370,10 +440,16 @@ def render(out: Path, results: dict[str, BenchmarkResult], skipped: dict[str, st
             try:
                 if fn(*args, fig_dir / name):
                     figs.append(name)
+                elif name.startswith(CACHE_FIGURES) and not (out / "cache").is_dir() and (fig_dir / name).is_file():
+                    kept.append(name)  # a render without the (uncommitted) predictions keeps the run's figure
+                    figs.append(name)
             except Exception as err:  # noqa: BLE001 - a figure must not lose the tables
                 lines.append(f"- figure {name} failed: {type(err).__name__}: {err}")
     if figs:
         lines += ["", "## Figures", ""] + [f"![{f}](figures/{f})" for f in figs]
+    if kept:
+        lines += ["", (f"{', '.join(kept)}: drawn by the run that made the records, from its predictions in "
+                       "`cache/`, which is not here to redraw them.")]
     text = "\n".join(lines) + "\n"
     path = out / "README.md"
     path.parent.mkdir(parents=True, exist_ok=True)

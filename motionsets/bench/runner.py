@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import hashlib
+import importlib.util
 import json
 import multiprocessing as mp
+import pickle
 import time
 from collections import defaultdict
 from concurrent.futures import ProcessPoolExecutor
@@ -20,10 +22,12 @@ from motionsets.bench.models import MODELS, get_model
 from motionsets.bench.scenarios import BenchData, Fold, reach_ends
 from motionsets.bench.windows import Windows, make_windows
 from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS
-from schemas import BenchmarkResult
+from motionsets.provenance import code_revision, package_versions
+from motionsets.store.errors import MotionsetsError
+from schemas.benchmark import BenchmarkResult, Metric
 
-__all__ = ["FoldWindows", "JobOutput", "code_digest", "fold_windows", "input_hash", "memo_from_cache",
-           "prediction_key", "run_job"]
+__all__ = ["DIGEST_EXCLUDED", "DIGEST_MODULES", "FitError", "FoldWindows", "JobOutput", "code_digest", "code_files",
+           "fold_windows", "input_hash", "memo_from_cache", "prediction_key", "run_job"]
 
 JOINTS = ("elbow_flexion", "forearm_pronation")
 VAL_STRIDE = 5
@@ -44,12 +48,49 @@ def fold_windows(fold: Fold, window: int, reference: str) -> FoldWindows:
     return FoldWindows(fold, w(fold.train, 1), w(fold.val, VAL_STRIDE), w(fold.test, 1))
 
 
-def code_digest() -> str:
-    """sha256 of the benchmark's code that decides a result (so an edit re-runs it)."""
-    here = Path(__file__).resolve().parent
+#: The code a record's numbers depend on: a package stands for every ``.py`` file under it, so files added to it
+#: later (an importer split in several) are covered without editing this list. Resolved with
+#: :func:`importlib.util.find_spec`, which imports nothing.
+DIGEST_MODULES = (
+    "motionsets.bench",  # scenarios, windows, models, metrics, scoring, the leaderboard's job set-up
+    "motionsets.real",  # the importers (the sign corrections of ue_adl, for instance)
+    "motionsets.conventions",  # ue-adl-v1 -> simulator angles, forward kinematics of the reaching error
+    "motionsets.channels",
+    "motionsets.dataset",
+    "motionsets.episode",
+    "motionsets.kinematics",
+    "motionsets.store",  # how the datasets' episodes are read
+)
+#: Files under :data:`DIGEST_MODULES` that decide no number: the report only renders the records, so rewording
+#: it re-renders the leaderboard without re-running it.
+DIGEST_EXCLUDED = ("motionsets/bench/report.py",)
+
+
+def code_files(modules: tuple[str, ...] = DIGEST_MODULES) -> dict[str, Path]:
+    """The source files of ``modules`` (a package: every ``.py`` under it), less :data:`DIGEST_EXCLUDED`, by
+    their name from the top package on (``motionsets/real/ue_adl/importer.py``), not the checkout's path."""
+    files = {}
+    for name in modules:
+        spec = importlib.util.find_spec(name)
+        if spec is None or spec.origin is None:
+            raise ModuleNotFoundError(f"code_digest: no module {name!r}", name=name)
+        depth = len(name.split("."))
+        if spec.submodule_search_locations:  # a package
+            for folder in map(Path, spec.submodule_search_locations):
+                root = folder.parents[depth - 1]
+                files.update({p.relative_to(root).as_posix(): p for p in folder.rglob("*.py")})
+        else:
+            origin = Path(spec.origin)
+            files[origin.relative_to(origin.parents[depth - 1]).as_posix()] = origin
+    return {k: files[k] for k in sorted(files) if k not in DIGEST_EXCLUDED}
+
+
+def code_digest(files: dict[str, Path] | None = None) -> str:
+    """sha256 of the code that decides a result (:func:`code_files`), names and contents, so an edit, a new
+    file or a renamed one re-runs the records."""
     h = hashlib.sha256()
-    for name in ("models.py", "windows.py", "scenarios.py", "metrics.py", "runner.py", "data.py"):
-        h.update((here / name).read_bytes())
+    for name, path in (code_files() if files is None else files).items():
+        h.update(name.encode() + b"\0" + path.read_bytes() + b"\0")
     return h.hexdigest()
 
 
@@ -105,6 +146,26 @@ def _score_subject(fw: FoldWindows, y_pred: np.ndarray, mask: np.ndarray, data: 
     return out
 
 
+class FitError(MotionsetsError):
+    """A fit in a worker process failed with an error that cannot be sent back as itself (its constructor
+    takes other arguments than its message); its type, message and notes are kept in this one."""
+
+    @classmethod
+    def of(cls, err: BaseException) -> FitError:
+        new = cls(f"{type(err).__qualname__}: {err}")
+        for note in getattr(err, "__notes__", []):
+            new.add_note(note)
+        return new
+
+
+def _survives_pickle(err: BaseException) -> bool:
+    try:
+        pickle.loads(pickle.dumps(err))
+    except Exception:  # noqa: BLE001 - any failure to rebuild it counts
+        return False
+    return True
+
+
 #: What forked workers read (set just before the pool is made, so the children inherit it unpickled).
 _WORK: dict[str, Any] = {}
 
@@ -119,7 +180,11 @@ def _fit_unit(unit: tuple[int, tuple[int, ...]]) -> tuple[dict[str, Any], dict[i
         info = m.fit(first.train, first.val)
         preds = {i: m.predict_windows(fws[i].test) for i in fold_idx}
     except Exception as err:
-        raise type(err)(f"{_WORK['name']}, fold {first.fold.key}, seed {seed}: {err}") from err
+        # a note keeps the error's own type and arguments (re-making it breaks on other constructors)
+        err.add_note(f"in {_WORK['name']}, fold {first.fold.key}, seed {seed}")
+        if mp.parent_process() is not None and not _survives_pickle(err):
+            raise FitError.of(err) from None  # a worker's error goes back pickled: send one that unpickles
+        raise
     if "epochs" in info:
         _WORK["log"](f"    fold {first.fold.key} seed {seed}: {info['epochs']} epochs, {info.get('fit_s', 0):.0f} s")
     return info, preds
@@ -255,30 +320,26 @@ def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows
                     curves[f"{fw.fold.key}|{ep.meta.episode_id}|true"] = fw.test.y_last[sel][order]
                     curves[f"{fw.fold.key}|{ep.meta.episode_id}|pred"] = y[sel][order].astype(np.float32)
         log(f"  {scenario:18s} {model:12s} {reference:8s} seed {seed}: "
-            f"{np.mean([v for (k, sd), v in per_key['elbow_rmse_deg'].items() if sd == seed]):.2f} deg "
+            f"{np.mean([v for (_, sd), v in per_key['elbow_rmse_deg'].items() if sd == seed]):.2f} deg "
             f"({time.perf_counter() - t0:.0f} s)")
-    metrics: dict[str, float] = {}
-    for name, vals in per_key.items():
-        complete = {k: v for k, v in vals.items()}
-        keys = {k for k, _ in complete}
-        if any((k, s) not in complete for k in keys for s in seeds):
-            continue  # e.g. r of one subject undefined for some seed
-        sm = summarize(complete)
-        metrics[name] = sm["mean"]
-        metrics[f"{name}_std_subjects"] = sm["std_subjects"]
-        metrics[f"{name}_std_seeds"] = sm["std_seeds"]
-        for k in sorted(keys):
-            metrics[f"{name}@{k}"] = float(np.mean([complete[(k, s)] for s in seeds]))
+    cross_subject: dict[str, dict[str, float]] = defaultdict(dict)
     for pair, vals in cross.items():
-        metrics[f"elbow_rmse_deg@{pair}"] = float(np.mean(vals))
-    metrics["n_folds"] = float(len(fold_ws))
+        train, test = pair.split(">")
+        cross_subject[train][test] = float(np.mean(vals))
+    metrics: dict[str, Metric] = {}
+    for name, vals in per_key.items():
+        keys = sorted({k for k, _ in vals})
+        if any((k, s) not in vals for k in keys for s in seeds):
+            continue  # e.g. r of one subject undefined for some seed
+        sm = summarize(vals)
+        metrics[name] = Metric(mean=sm["mean"], std_subjects=sm["std_subjects"], std_seeds=sm["std_seeds"],
+                               per_subject={k: float(np.mean([vals[(k, s)] for s in seeds])) for k in keys},
+                               cross_subject=dict(cross_subject) if name == "elbow_rmse_deg" else {})
     if ends:
         curves["reach_ends"] = np.array([(a, e) for _, _, a, e in ends], dtype=np.float64)
         curves["reach_ends_label"] = np.array([f"{s}|{t}" for s, t, _, _ in ends])
     train_refs = {str(r): r for fw in fold_ws for r in fw.fold.train_data}
     test_refs = {str(r): r for fw in fold_ws for r in fw.fold.test_data}
-    from motionsets.provenance import code_revision, package_versions
-
     record = BenchmarkResult(
         model=model,
         scenario=scenario,

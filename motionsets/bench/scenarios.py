@@ -28,11 +28,15 @@ from typing import Any
 import numpy as np
 
 from motionsets.episode import Episode
+from motionsets.store.errors import MotionsetsError
 from schemas import DatasetRef
 
 __all__ = [
     "REAL_TASKS",
     "SCENARIOS",
+    "SYNTHETIC_SCENARIOS",
+    "TWINS_COMMAND",
+    "TWIN_PREFIX",
     "BenchData",
     "Fold",
     "ScenarioError",
@@ -45,19 +49,29 @@ __all__ = [
 REAL_TASKS = ("reach_forward", "reach_across")
 SPARSE_TASK = "reach_forward"
 CIRCLE8_ID = "reaching-circle8-h0.90"
+#: The generator's command that makes the twins: told to the user, never run (motionsets never starts generators).
+#: ``BenchData.twins_command`` names the real data's folder instead of DIR when it is known.
+TWINS_COMMAND = "python -m generators.twins --real-dir DIR"
+#: The scenarios that read synthetic data (the twins, or circle8).
+SYNTHETIC_SCENARIOS = ("drl", "hybrid", "hybrid-all", "synthetic-circle8")
+
+
+#: Every twin's dataset id starts so (:func:`twin_id`); they are made together, at one version.
+TWIN_PREFIX = "reaching-ue-adl-"
 
 
 def twin_id(subject: str) -> str:
     """Dataset id of a subject's synthetic twin."""
-    return f"reaching-ue-adl-{subject.lower()}"
+    return f"{TWIN_PREFIX}{subject.lower()}"
 
 
-class ScenarioError(ValueError):
+class ScenarioError(MotionsetsError, ValueError):
     """A scenario cannot be built from the data given (an empty split, a subject absent)."""
 
 
-class ScenarioUnavailable(RuntimeError):
-    """A scenario needs data that is not there (synthetic datasets not yet generated); it is skipped."""
+class ScenarioUnavailable(MotionsetsError, RuntimeError):
+    """A scenario needs data that is not there (synthetic datasets not yet generated): the leaderboard stops
+    before any work, or skips the scenario with ``--quick``."""
 
 
 @dataclass(frozen=True)
@@ -78,6 +92,8 @@ class BenchData:
     segments: dict[str, Segments]  # by subject; "synthetic" for the simulated arm of circle8
     sign_corrected: dict[str, str] = field(default_factory=dict)  # subject -> channels the importer negated
     twins: dict[str, tuple[DatasetRef, list[Episode]]] = field(default_factory=dict)  # by subject
+    twins_version: str | None = None  # the one version of every twin (None: no twin read)
+    twins_command: str = TWINS_COMMAND  # what makes the missing twins of these data
     circle8: tuple[DatasetRef, list[Episode]] | None = None
     checksums: dict[str, str] = field(default_factory=dict)  # dataset ref -> checksum of its data
     notes: list[str] = field(default_factory=list)
@@ -139,15 +155,15 @@ def _need(eps: list[Episode], what: str) -> list[Episode]:
 def _twins(data: BenchData, subjects: Sequence[str], scenario: str) -> list[tuple[DatasetRef, list[Episode]]]:
     missing = [s for s in subjects if s not in data.twins]
     if missing:
-        raise ScenarioUnavailable(
-            f"{scenario}: no synthetic twin dataset for {', '.join(missing)} "
-            f"(expected {', '.join(twin_id(s) for s in missing[:3])}{', ...' if len(missing) > 3 else ''} "
-            "in the store; make them with `python -m generators.twins --real-dir DIR`)")
+        listed = ", ".join(missing[:3]) + (f" and {len(missing) - 3} more" if len(missing) > 3 else "")
+        raise ScenarioUnavailable(f"{scenario}: no synthetic twin ({twin_id('<subject>')}) of {listed} in the "
+                                  f"store; make them with `{data.twins_command}`")
     return [data.twins[s] for s in subjects]
 
 
 def folds(scenario: str, data: BenchData, subjects: Sequence[str] | None = None) -> list[Fold]:
-    """The folds of ``scenario``; ``subjects`` restricts which subjects get a fold (default: all).
+    """The folds of ``scenario``; ``subjects`` picks which subjects get a fold (default: all). It never narrows
+    the training data: a fold trains on every other subject there is (leave one subject out).
 
     Raises :class:`ScenarioError` for a subject absent from the real data or an empty split, and
     :class:`ScenarioUnavailable` when synthetic data the scenario needs is missing.
@@ -207,8 +223,8 @@ def folds(scenario: str, data: BenchData, subjects: Sequence[str] | None = None)
                             refs, [data.real_ref]))
     elif scenario == "synthetic-circle8":
         if data.circle8 is None:
-            raise ScenarioUnavailable(f"synthetic-circle8: dataset {CIRCLE8_ID} is not in the store "
-                                      "(make it with the generator, `python -m generators.reaching`)")
+            raise ScenarioUnavailable(f"synthetic-circle8: no {CIRCLE8_ID} in the store; make it with "
+                                      "`python -m generators.reaching --height 0.90`")
         ref, eps = data.circle8
         rest, test = _every_fifth(eps, holdout=False), _every_fifth(eps, holdout=True)
         train, val = _every_fifth(rest, holdout=False), _every_fifth(rest, holdout=True)

@@ -22,12 +22,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from motionsets.store.errors import MotionsetsError
+
 __all__ = ["REFERENCES", "Windows", "WindowsError", "make_windows"]
 
 REFERENCES = ("absolute", "onset")
 
 
-class WindowsError(ValueError):
+class WindowsError(MotionsetsError, ValueError):
     """Episodes that cannot be windowed (a missing channel, an empty selection, NaN samples)."""
 
 

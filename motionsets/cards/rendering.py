@@ -18,6 +18,7 @@ import jinja2
 import yaml
 
 from motionsets.cards.figures import FigureRef, figure_path, figure_plans, render_figures
+from motionsets.cards.quality_section import quality_view
 from motionsets.cards.stats import DatasetStats, compute_stats
 from motionsets.channels import ANGLE_CONVENTION
 from motionsets.paths import CARD_FILENAME, FIGURES_DIRNAME
@@ -209,7 +210,8 @@ def render_text(
         origin=origin,
         tasks=tasks,
         synthetic=synthetic,
-        variation=_rows(manifest.variation_mapping(), "variation"),
+        variation=_rows({k: v for k, v in manifest.variation_mapping().items() if k != "quality"}, "variation"),
+        quality=quality_view(manifest, episodes),
         sim_convention=manifest.angle_convention == ANGLE_CONVENTION,
         sim_convention_name=ANGLE_CONVENTION,
         splits=[(k, sum(m in present for m in v)) for k, v in (manifest.splits or {}).items()],

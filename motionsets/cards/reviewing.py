@@ -9,6 +9,7 @@ from pathlib import Path
 import yaml
 
 from motionsets.cards.number_comparison import NUMBER, number_problems
+from motionsets.cards.quality_section import quality_view, recorded_vs_data
 from motionsets.cards.rendering import front_matter, render_text
 from motionsets.cards.stats import compute_stats
 from motionsets.dataset import load
@@ -82,6 +83,22 @@ def _load_for(card_path: Path, fm: dict):
     )
 
 
+def _quality_problems(src: str, manifest, episodes, card_sections: dict, exp_sections: dict) -> list[str]:
+    """The quality verdict and the top warning word for word, and the manifest's quality against the data."""
+    view = quality_view(manifest, episodes)
+    if view is None:
+        return []
+    problems = [f"{src}: {p}" for p in recorded_vs_data(manifest, episodes)]
+    if "Quality" in card_sections and view.verdict not in card_sections["Quality"][1]:
+        problems.append(f"{src}:{card_sections['Quality'][0]}: the quality verdict is not the data's: "
+                        f"{view.verdict!r}")
+    top = "\n".join(card_sections.get("(top)", (0, []))[1])
+    for problem in view.problems:
+        if f"> - {problem}" not in top:
+            problems.append(f"{src}: the warning at the top does not list the problem {problem!r}")
+    return problems
+
+
 def review(card_path: str | Path, dataset=None) -> list[str]:
     """Problems of the card at ``card_path`` against ``dataset`` (default: the dataset folder the card is in,
     else the dataset its front matter names). An empty list means the card is clean.
@@ -133,9 +150,11 @@ def review(card_path: str | Path, dataset=None) -> list[str]:
     card_sections = _sections(body.split("\n"), body_start)
     _, exp_body, exp_start = split_front_matter(expected_text)
     exp_sections = _sections(exp_body.split("\n"), exp_start)
-    for name in REQUIRED_SECTIONS:
+    # every required section, and every section the data call for (a synthetic dataset's Quality)
+    for name in dict.fromkeys([*REQUIRED_SECTIONS, *(n for n in exp_sections if n != "(top)")]):
         if name not in card_sections:
             problems.append(f"{src}: missing section '## {name}'")
+    problems += _quality_problems(src, manifest, episodes, card_sections, exp_sections)
 
     # Numbers, section by section.
     for name, (_exp_line0, exp_lines) in exp_sections.items():

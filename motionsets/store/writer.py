@@ -91,7 +91,7 @@ def write_dataset(
             problems += [f"{'.'.join(map(str, e['loc'])) or 'manifest'}: {e['msg']}" for e in err.errors()]
         except (TypeError, ValueError, PydanticSerializationError) as err:
             problems.append(f"manifest: cannot be written as JSON: {err}")
-    if problems:
+    if problems or manifest is None:
         raise DatasetValidationError(f"{dataset_id}@{version}", problems)
 
     id_dir = final.parent

@@ -127,13 +127,14 @@ def test_benchmark_result_rejects_non_finite_metrics():
         "scenario": "drl",
         "train_data": [{"dataset_id": "a", "version": "1.0.0"}],
         "seeds": [0],
-        "metrics": {"elbow_rmse_deg": 5.1},
+        "metrics": {"elbow_rmse_deg": {"mean": 5.1, "std_subjects": 0, "std_seeds": 0}},
         "created_utc": "2026-01-01T00:00:00Z",
         "duration_s": 3.0,
     }
-    assert BenchmarkResult(**base).metrics["elbow_rmse_deg"] == 5.1
-    with pytest.raises(ValueError, match="not finite: elbow_rmse_deg"):
-        BenchmarkResult(**(base | {"metrics": {"elbow_rmse_deg": float("nan")}}))
+    assert BenchmarkResult(**base).metrics["elbow_rmse_deg"].mean == 5.1
+    nan = {"elbow_rmse_deg": {"mean": float("nan"), "std_subjects": 0, "std_seeds": 0}}
+    with pytest.raises(ValueError, match="not finite: mean"):
+        BenchmarkResult(**(base | {"metrics": nan}))
 
 
 @pytest.mark.parametrize(

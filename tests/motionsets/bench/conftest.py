@@ -88,3 +88,35 @@ def write_ue_adl_like(root, subjects=("QQB01", "QQB02", "QQB03"), trials=5, seed
 @pytest.fixture
 def ue_adl_like(tmp_path):
     return write_ue_adl_like(tmp_path / "ue_adl_like")
+
+
+def write_twin(subject: str, version: str = "1.0.0", start_m=(0.5, 0.02, -0.05), n_reps: int = 5):
+    """A tiny synthetic twin of ``subject`` in the store (the test's data root), laid out as the generator's."""
+    from datetime import UTC, datetime
+
+    from motionsets.bench.scenarios import twin_id
+    from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS, TIME, specs
+    from motionsets.store import write_dataset
+    from schemas import Provenance
+
+    episodes = []
+    for rep in range(n_reps):
+        for task in ("reach_forward", "reach_across"):
+            ep = make_episode(None, rep, task, seed=100 + rep, source="synthetic")
+            meta = ep.meta.model_copy(update={"episode_id": f"{subject}_{task}_{rep}", "extra": {}})
+            episodes.append(Episode(meta=meta, channels=ep.channels))
+    command = f"python -m generators.twins --subjects {subject}"
+    provenance = Provenance(command=command, config={}, seeds=[0], package_versions={}, code_revision="test",
+                            created_utc=datetime(2026, 1, 1, tzinfo=UTC))
+    variation = {"geometry": {"start_m": list(start_m)}, "twin_of": subject,
+                 "final_tracking_error_cm": {"reach_forward": 1.5, "reach_across": 2.5}}
+    return write_dataset(dataset_id=twin_id(subject), version=version, episodes=episodes,
+                         channels=specs((TIME, *SHOULDER_CHANNELS, *ELBOW_CHANNELS)), provenance=provenance,
+                         variation=variation, description=f"Test twin of {subject}.",
+                         angle_convention="motionsets-arm-v1")
+
+
+@pytest.fixture
+def make_twin():
+    """``make_twin(subject, version="1.0.0", start_m=(x, y, z)) -> folder`` in the test's data root."""
+    return write_twin
