@@ -202,4 +202,4 @@ def active_segments(
     edges = np.diff(np.concatenate([[0], on.astype(np.int8), [0]]))
     starts = np.nonzero(edges == 1)[0]
     stops = np.nonzero(edges == -1)[0]
-    return [(int(a), int(b)) for a, b in zip(starts, stops) if b - a >= min_samples]
+    return [(int(a), int(b)) for a, b in zip(starts, stops, strict=True) if b - a >= min_samples]

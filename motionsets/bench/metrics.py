@@ -16,6 +16,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from motionsets import correlation
 from motionsets.conventions import fingertip_position
 from motionsets.store.errors import MotionsetsError
 
@@ -64,21 +65,13 @@ def rmse_deg(y_true, y_pred) -> np.ndarray:
 
 
 def pearson_r(y_true, y_pred) -> np.ndarray:
-    """Pearson correlation per joint, ``cov(t, p) / (std(t) std(p))``, a (J,) array.
+    """Pearson correlation per joint (:func:`motionsets.correlation.pearson_r` along time), a (J,) array.
 
     A joint whose prediction or target is constant has no correlation: its entry is ``nan`` (the mean-posture
     baseline, for instance); callers leave such entries out of records.
     """
     t, p = _pair(y_true, y_pred)
-    tc = t - t.mean(axis=0)
-    pc = p - p.mean(axis=0)
-    den = np.sqrt((tc**2).sum(axis=0) * (pc**2).sum(axis=0))
-    with np.errstate(invalid="ignore", divide="ignore"):
-        r = (tc * pc).sum(axis=0) / den
-    scale_t = 1e-9 * (1.0 + np.abs(t).max(axis=0))
-    scale_p = 1e-9 * (1.0 + np.abs(p).max(axis=0))
-    r[(tc.std(axis=0) <= scale_t) | (pc.std(axis=0) <= scale_p)] = np.nan
-    return r
+    return np.asarray(correlation.pearson_r(t, p, axis=0))
 
 
 def fingertip_position_m(shoulder_deg, elbow_flexion_deg, upper_arm_m: float, forearm_m: float,

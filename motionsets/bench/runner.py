@@ -59,6 +59,7 @@ DIGEST_MODULES = (
     "motionsets.dataset",
     "motionsets.episode",
     "motionsets.kinematics",
+    "motionsets.correlation",
     "motionsets.store",  # how the datasets' episodes are read
 )
 #: Files under :data:`DIGEST_MODULES` that decide no number: the report only renders the records, so rewording

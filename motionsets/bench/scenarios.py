@@ -132,10 +132,7 @@ def _of(eps: Sequence[Episode], **crit: Any) -> list[Episode]:
         ok = True
         for k, v in crit.items():
             got = getattr(e.meta, k)
-            if callable(v):
-                ok = ok and bool(v(got))
-            else:
-                ok = ok and got == v
+            ok = ok and (bool(v(got)) if callable(v) else got == v)
         if ok:
             out.append(e)
     return out

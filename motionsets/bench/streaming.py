@@ -80,7 +80,7 @@ def streaming_module(model: CNNLSTM, window: int):
         def _step(self) -> torch.Tensor:
             z = torch.relu(torch.addmv(self.conv_b, self.conv_w, self.buf.reshape(-1)))
             k = 0
-            for w_ih, w_hh, b in zip(self.w_ih, self.w_hh, self.b):
+            for w_ih, w_hh, b in zip(self.w_ih, self.w_hh, self.b, strict=True):
                 gates = torch.addmv(torch.addmv(b, w_ih, z), w_hh, self.h[k])
                 i, f, g, o = gates.chunk(4)
                 c = torch.sigmoid(f) * self.c[k] + torch.sigmoid(i) * torch.tanh(g)

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from motionsets.correlation import pearson_r
+
 
 def time_normalise(x: np.ndarray, n_points: int = 101) -> np.ndarray:
     """Resample ``x`` (T, ...) linearly onto ``n_points`` equally spaced samples from first to last frame."""
@@ -18,9 +20,5 @@ def time_normalise(x: np.ndarray, n_points: int = 101) -> np.ndarray:
 
 
 def pearson(a: np.ndarray, b: np.ndarray) -> float:
-    """Pearson correlation of two curves; NaN when either is constant."""
-    a = np.asarray(a, dtype=float).ravel()
-    b = np.asarray(b, dtype=float).ravel()
-    da, db = a - a.mean(), b - b.mean()
-    den = np.sqrt(np.sum(da**2) * np.sum(db**2))
-    return float(np.sum(da * db) / den) if den > 0 else float("nan")
+    """Pearson correlation of two curves; NaN when either is constant (:func:`motionsets.correlation.pearson_r`)."""
+    return float(pearson_r(a, b))

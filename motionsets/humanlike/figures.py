@@ -5,6 +5,7 @@ Matplotlib is imported inside :func:`draw_figures`: it is slow to import and onl
 
 from __future__ import annotations
 
+import contextlib
 import os
 from pathlib import Path
 
@@ -52,7 +53,7 @@ def _correlation_figure(plt, report: HumanlikeReport):
     """r per joint, real subjects (dots + median bar) and synthetic (red diamond), one panel per task."""
     tasks, joints = report.tasks, report.joints
     fig, axes = plt.subplots(1, len(tasks), figsize=(5.5 * len(tasks), 4.2), squeeze=False, sharey=True)
-    for ax, t in zip(axes[0], tasks):
+    for ax, t in zip(axes[0], tasks, strict=True):
         for k, j in enumerate(joints):
             try:
                 c = report.correlation(t, j)
@@ -128,7 +129,7 @@ def _speed_figure(plt, report: HumanlikeReport, real: list[Movement], syn: list[
     tasks, n_points = report.tasks, report.n_points
     fig, axes = plt.subplots(1, len(tasks), figsize=(4.5 * len(tasks), 3.4), squeeze=False, sharey=True)
     mj = kin.minimum_jerk_speed(1.0, 1.0, n_points)
-    for ax, t in zip(axes[0], tasks):
+    for ax, t in zip(axes[0], tasks, strict=True):
         for src, moves, color in (("real", real, "k"), ("synthetic", syn, "tab:red")):
             prof = [time_normalise(m.speed / m.speed.max(), n_points) for m in moves if m.task == t]
             if not prof:
@@ -173,10 +174,8 @@ def _signature_figure(plt, report: HumanlikeReport, real: list[Movement], syn: l
                 for m in moves:
                     if m.task != t:
                         continue
-                    try:
+                    with contextlib.suppress(ValueError):  # a path that does not move has no straightness
                         vals.append(fn(m))
-                    except ValueError:  # a path that does not move has no straightness
-                        pass
                 vals = [v for v in vals if np.isfinite(v)]
                 if vals:
                     data.append(vals)

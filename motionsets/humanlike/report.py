@@ -3,6 +3,7 @@ real and, optionally, a synthetic dataset; written as ``humanlike.json`` beside 
 
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import tempfile
@@ -211,10 +212,8 @@ def _signature(source, task, moves: list[Movement], n_points: int, note: str = "
     st = []
     for m in moves:
         if m.fingertip is not None:
-            try:
+            with contextlib.suppress(ValueError):  # a path that does not move has no straightness
                 st.append(kin.path_straightness(m.fingertip))
-            except ValueError:  # a path that does not move has no straightness
-                pass
     profiles = np.mean([time_normalise(m.speed / m.speed.max(), n_points) for m in moves], axis=0)
     mj = kin.minimum_jerk_speed(1.0, 1.0, n_points)
     return KinematicSignature(

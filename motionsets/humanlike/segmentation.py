@@ -62,7 +62,7 @@ def _runs(mask: np.ndarray, min_len: int) -> list[tuple[int, int]]:
     """(start, stop) of each run of True in ``mask`` at least ``min_len`` frames long."""
     edges = np.diff(np.concatenate([[0], mask.astype(np.int8), [0]]))
     starts, stops = np.nonzero(edges == 1)[0], np.nonzero(edges == -1)[0]
-    return [(int(a), int(b)) for a, b in zip(starts, stops) if b - a >= min_len]
+    return [(int(a), int(b)) for a, b in zip(starts, stops, strict=True) if b - a >= min_len]
 
 
 def movements(

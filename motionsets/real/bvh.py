@@ -281,7 +281,7 @@ def arm_angles(data: BVHData, side: str = "right") -> dict[str, np.ndarray]:
     wr = decompose(np.swapaxes(F, -1, -2) @ W, (*WRIST_AXES, "+z"))
     values = [sh[:, 0], sh[:, 1], sh[:, 2], el[:, 0], el[:, 2], wr[:, 0], wr[:, 1]]
     out = {"time_s": np.arange(data.n_frames) * data.frame_time_s}
-    out.update(dict(zip(ANGLE_CHANNELS, values)))
+    out.update(dict(zip(ANGLE_CHANNELS, values, strict=True)))
     return out
 
 

@@ -90,3 +90,14 @@ def test_bad_input_is_refused():
         k.sparc(np.zeros(10), fs=100.0)
     with pytest.raises(ValueError, match="at least 2"):
         k.minimum_jerk([0, 0, 0], [1, 0, 0], 1)
+
+
+def test_pearson_r_by_hand_and_nan_for_a_constant_series():
+    from motionsets.correlation import pearson_r
+
+    a, b = np.array([1.0, 2.0, 3.0, 4.0]), np.array([2.0, 1.0, 4.0, 3.0])
+    # cov = (1.5*0.5 + 0.5*-1.5 + -0.5*1.5 + -1.5*-0.5)/... : hand-computed r = 0.6
+    assert pearson_r(a, b) == pytest.approx(0.6)
+    assert np.isnan(pearson_r(a, np.full(4, 7.0)))
+    both = pearson_r(np.stack([a, a], 1), np.stack([b, np.full(4, 1.0 + 1e-13)], 1), axis=0)
+    assert both[0] == pytest.approx(0.6) and np.isnan(both[1])

@@ -12,6 +12,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
 from motionsets.channels import JOINT_ANGLE_CHANNELS
+from motionsets.correlation import pearson_r
 from motionsets.episode import Episode
 from motionsets.real.ue_adl.layout import SCAPULA_CHANNELS
 
@@ -64,10 +65,10 @@ def _mean_curve(episodes: Sequence[Episode], channel: str, n_points: int) -> np.
     return np.mean(curves, axis=0)
 
 
-def _pearson(a: np.ndarray, b: np.ndarray) -> float:
-    da, db = a - a.mean(), b - b.mean()
-    den = np.sqrt(np.sum(da**2) * np.sum(db**2))
-    return float(np.sum(da * db) / den) if den > 0 else 0.0
+def _shape_r(a: np.ndarray, b: np.ndarray) -> float:
+    # a constant curve carries no evidence of a flipped sign either way: 0, not NaN, so the scores stay numbers
+    r = pearson_r(a, b)
+    return 0.0 if np.isnan(r) else r
 
 
 def sign_scores(
@@ -96,7 +97,7 @@ def sign_scores(
                             task=task,
                             side=side,
                             log_rms_ratio=float(np.log(same / flip)),
-                            shape_r=_pearson(x, ref),
+                            shape_r=_shape_r(x, ref),
                         )
                     )
     return dict(scores)

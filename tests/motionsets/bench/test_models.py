@@ -18,7 +18,9 @@ def _split(eps):
     tr = [e for e in eps if e.meta.subject != "S03" and e.meta.rep != 3]
     va = [e for e in eps if e.meta.subject != "S03" and e.meta.rep == 3]
     te = [e for e in eps if e.meta.subject == "S03"]
-    w = lambda E: make_windows(E, 20, 1, SHOULDER_CHANNELS, ELBOW_CHANNELS, "onset")
+    def w(E):
+        return make_windows(E, 20, 1, SHOULDER_CHANNELS, ELBOW_CHANNELS, "onset")
+
     return w(tr), w(va), w(te)
 
 

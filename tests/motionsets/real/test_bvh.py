@@ -64,7 +64,7 @@ def write_known(path, turn_deg: float = 30.0, arm: str = "Arm"):
     ang = known_angles()
     n = len(ang["shoulder_flexion_deg"])
     cols = []
-    for name, _, _, chans in hierarchy(arm):
+    for _name, _, _, chans in hierarchy(arm):
         cols.append(np.zeros((n, len(chans))))
     cols[0][:, 1] = 90.0
     cols[0][:, 3] = turn_deg  # the whole body turned about the vertical: angles are relative to the thorax
