@@ -30,6 +30,14 @@ def provenance_path(policy_path: Path) -> Path:
     return policy_path.with_suffix(".provenance.json")
 
 
+def check_policy_file(policy_path: Path) -> None:
+    """Raise :class:`PolicyError` for a missing file or one that is no stable-baselines3 zip (cheap: no torch)."""
+    if not policy_path.is_file():
+        raise PolicyError(f"policy file {policy_path} does not exist")
+    if not zipfile.is_zipfile(policy_path):
+        raise PolicyError(f"policy file {policy_path} is not a stable-baselines3 zip (corrupt or another format)")
+
+
 def read_provenance(policy_path: Path) -> PolicyProvenance | None:
     """The provenance file beside ``policy_path`` (None if it has none); reads JSON only, imports no torch."""
     prov_path = provenance_path(Path(policy_path))
@@ -49,10 +57,7 @@ def load_policy(policy_path: Path, expected_observation_size: int):
     from stable_baselines3 import SAC
 
     policy_path = Path(policy_path)
-    if not policy_path.is_file():
-        raise PolicyError(f"policy file {policy_path} does not exist")
-    if not zipfile.is_zipfile(policy_path):
-        raise PolicyError(f"policy file {policy_path} is not a stable-baselines3 zip (corrupt or another format)")
+    check_policy_file(policy_path)
     provenance = read_provenance(policy_path)
     prov_path = provenance_path(policy_path)
     if provenance is not None:

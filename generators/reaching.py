@@ -22,7 +22,7 @@ import numpy as np
 from pydantic import BaseModel, ConfigDict, Field, ValidationError, field_validator
 
 from generators.layouts import resolve_layout
-from generators.policy_io import BUNDLED_POLICY, read_provenance
+from generators.policy_io import BUNDLED_POLICY, check_policy_file, read_provenance
 from generators.quality import PoorQualityError, assess, training_distribution_problems
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.commands import command_line
@@ -153,8 +153,8 @@ def preflight(config: ReachingConfig, out: Path | None) -> Path:
     unused id and version in a writable root), that the policy file exists, and that the task lies inside the
     policy's training distribution (unless a poor dataset is to be kept). Returns the dataset's folder."""
     folder = check_publishable(config.resolved_dataset_id, config.version, out)
-    if config.train_steps is None and config.policy is not None and not Path(config.policy).is_file():
-        raise ValueError(f"--policy {config.policy}: no such file")
+    if config.train_steps is None and config.policy is not None:
+        check_policy_file(Path(config.policy))
     if config.thresholds.require_training_distribution and not config.keep_poor_quality:
         outside = training_distribution_problems(config.task, policy_train_config(config))
         if outside:

@@ -92,7 +92,7 @@ def _run_cli(*args, env=None):
         (["--version", "x"], "MAJOR.MINOR.PATCH"),
         (["--dataset-id", "Not An Id"], "invalid dataset id"),
         (["--layout", "circle100000"], "1 to 64 targets"),
-        (["--policy", "no-such-policy.zip"], "no such file"),
+        (["--policy", "no-such-policy.zip"], "does not exist"),
     ],
 )
 def test_user_mistakes_exit_2_fast_with_one_message_and_no_traceback(tmp_path, args, message):

@@ -267,10 +267,7 @@ def test_card_without_front_matter_is_one_problem(tmp_path):
 def test_review_finds_the_dataset_from_the_front_matter(synthetic_ds, tmp_path, monkeypatch):
     monkeypatch.setenv("MOTIONSETS_DATA_ROOT", str(synthetic_ds.path.parent.parent))
     card = cards.render(synthetic_ds, tmp_path / "elsewhere")
-    from motionsets.store.reader import ShadowedReleaseWarning
-
-    with pytest.warns(ShadowedReleaseWarning):  # the test dataset reuses the shipped release's id and version
-        assert cards.review(card) == []
+    assert cards.review(card) == []
     fm = yaml.safe_load(card.read_text().split("---\n")[1])
     assert fm["dataset_id"] == "reaching-circle8-h0.90"
 

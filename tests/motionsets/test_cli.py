@@ -23,7 +23,7 @@ def test_list_shows_every_version(make_dataset, capsys):
 def test_list_of_an_empty_root_shows_the_shipped_releases(capsys):
     assert main(["list"]) == 0
     out = capsys.readouterr().out
-    assert "reaching-circle8-h0.90@1.0.0" in out and "shipped" in out
+    assert "reaching-circle8-h0.90@2.0.0" in out and "shipped" in out
 
 
 def test_info_shows_counts_channels_and_provenance(make_dataset, capsys):
