@@ -114,7 +114,8 @@ def upgrade_v1(data: Mapping[str, Any]) -> dict[str, Any]:
     names = [k for k in flat if "@" not in k and not k.endswith(_SPREADS) and k != "n_folds"]
     metrics = {}
     for name in names:
-        per_subject, cross = {}, defaultdict(dict)
+        per_subject: dict[str, float] = {}
+        cross: defaultdict[str, dict[str, float]] = defaultdict(dict)
         for key, value in flat.items():
             head, _, tail = key.partition("@")
             if head != name or not tail:
