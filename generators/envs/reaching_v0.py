@@ -20,6 +20,7 @@ from generators.arm import (
     solve_ik,
 )
 from generators.layouts import resolve_layout
+from generators.task_paths import check_shape, with_out_path
 from generators.trajectory import Schedule, build_schedule
 from schemas.layout import ArmGeometry, RewardWeights, Target, TargetLayout, Timing
 from schemas.task import ReachingTask, TaskVariation, reach_problems
@@ -69,6 +70,10 @@ class ReachingEnv(gym.Env):
     ## Action space
     ``Box(-1, 1, (7,))``: change of each joint's servo set-point, times ``action_scale_rad`` (0.05 rad) per
     control step, in the order of ``generators.arm.JOINT_NAMES``. Set-points are clipped to the joint ranges.
+    With ``motor_noise`` k > 0 the arm executes ``a + k |a| n`` (n standard normal per joint and step, drawn
+    from ``np_random``, then clipped to [-1, 1]) instead of the commanded ``a``: signal-dependent noise, whose
+    sd grows with the command (Harris and Wolpert 1998, Nature 394:780); the reward and the recorded action
+    are the command's, ``info["executed_action"]`` the executed one. k = 0 (the default) draws nothing.
 
     ## Observation space (42 values)
     | index | what | scale |
@@ -95,12 +100,16 @@ class ReachingEnv(gym.Env):
     Control at 100 Hz (timestep 2 ms, frame_skip 5). An episode visits ``target_order`` (default: every target
     once) and is truncated when the schedule ends; it never terminates. At reset the arm starts at an inverse
     kinematics posture with the fingertip on the centre (seeded with ``start_posture_deg`` when given).
+    ``out_path_shape`` (K, 3), when given, moves the point out along that shape instead of the straight
+    minimum-jerk line (:mod:`generators.task_paths`; e.g. a measured human fingertip path, normalised by
+    :func:`motionsets.reach_paths.path_shape`); back, pause and hold are unchanged.
 
     Build it from a parsed :class:`schemas.task.ReachingTask` with :meth:`from_task`, or from the keyword
     arguments ``layout``, ``desk_height_m``, ``arm`` and ``timing`` (parsed into one here).
 
     ## Version history
-    v0: first version.
+    v0: first version; options ``out_path_shape`` and ``motor_noise`` added later (their defaults give the
+    first version's episodes bit for bit).
     """
 
     metadata = {"render_modes": ["rgb_array"], "render_fps": 100}  # noqa: RUF012 (gymnasium convention)
@@ -121,6 +130,8 @@ class ReachingEnv(gym.Env):
         render_mode: str | None = None,
         *,
         task: ReachingTask | None = None,
+        out_path_shape: np.ndarray | None = None,
+        motor_noise: float = 0.0,
     ):
         # the task is parsed (bounds, finite values, reachability) once, here, unless it comes parsed
         if task is None:
@@ -144,6 +155,10 @@ class ReachingEnv(gym.Env):
         # a posture to start the reset's inverse kinematics from: the arm is redundant, and a human-like seed
         # (e.g. the UE_ADL protocol's start posture) keeps the solution human-like
         self.start_posture_rad = None if start_posture_deg is None else np.radians(np.asarray(start_posture_deg))
+        self.out_path_shape = None if out_path_shape is None else check_shape(out_path_shape)
+        if not (math.isfinite(motor_noise) and motor_noise >= 0):
+            raise ValueError(f"motor_noise must be a finite number >= 0, got {motor_noise}")
+        self.motor_noise = float(motor_noise)
         self.render_mode = render_mode
 
         self.action_space = spaces.Box(-1.0, 1.0, shape=(len(JOINT_NAMES),), dtype=np.float32)
@@ -257,6 +272,8 @@ class ReachingEnv(gym.Env):
         arm, self.layout, self.desk_height_m, self.timing, order = self._sample_episode()
         self._load_arm(arm)
         self.schedule = build_schedule(self.layout, self.desk_height_m, arm, self.timing, order, dt=self.dt)
+        if self.out_path_shape is not None:
+            self.schedule = with_out_path(self.schedule, self.out_path_shape, self.layout, self.desk_height_m, arm)
         self.step_index = 0
         q = self._initial_posture(self.schedule.point_pos_m[0]).copy()
         if self.initial_noise_rad > 0:
@@ -272,8 +289,12 @@ class ReachingEnv(gym.Env):
 
     def step(self, action):
         action = np.clip(np.asarray(action, dtype=np.float64), -1.0, 1.0)
+        executed = action
+        if self.motor_noise > 0:
+            noise = self.np_random.standard_normal(action.shape)
+            executed = np.clip(action + self.motor_noise * np.abs(action) * noise, -1.0, 1.0)
         self.setpoint = np.clip(
-            self.setpoint + self.action_scale_rad * action, self.index.joint_low, self.index.joint_high
+            self.setpoint + self.action_scale_rad * executed, self.index.joint_low, self.index.joint_high
         )
         self.data.ctrl[self.index.actuator_ids] = self.setpoint
         mujoco.mj_step(self.model, self.data, nstep=self.frame_skip)
@@ -287,6 +308,8 @@ class ReachingEnv(gym.Env):
         self.previous_action = action
         truncated = self.step_index >= len(self.schedule) - 1
         info = self._info_now() | terms
+        if self.motor_noise > 0:
+            info["executed_action"] = executed
         return self._observation(), float(reward), False, truncated, info
 
     def _info_now(self) -> dict:

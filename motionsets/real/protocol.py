@@ -20,11 +20,13 @@ the subject means; recomputed by :func:`estimate_from_real`):
   :data:`ACROSS_ELBOW_DEG` = 7 deg;
 - the across target lies :data:`ACROSS_AZIMUTH_DEG` = 22 deg medial of the forward one (difference of the
   horizontal ab-adduction at the two targets, 9..28 deg across subjects).
-- the start *posture* (what the synthetic twins start from) is :data:`START_POSTURE_DEG`, the database's own
-  onset posture in the simulator's convention (medians of the subject means; :func:`estimate_start_posture`):
-  humerus flexed 44 deg, abducted 17 deg, unrotated, elbow 70 deg, forearm 28 deg pronated. The azimuth fit
-  above puts the start far more lateral (-55 deg, about 46 cm out) than these angles do; the twins use the
-  posture, and the fingertip's place follows from it by forward kinematics.
+- the start *posture* is the database's own onset posture in the simulator's convention, computed at run
+  time from whatever real dataset is given by :func:`estimate_start_posture` (medians of the subject means;
+  ``exclude=`` leaves subjects out, as a synthetic twin leaves out its own subject). On the 12 subjects of
+  UE_ADL: humerus flexed 44 deg, abducted 17 deg, unrotated, elbow 70 deg, forearm 28 deg pronated. No
+  constant holds it: it shifts when subjects are added. The synthetic twins take their start *point* from the
+  other subjects' markers (:mod:`motionsets.real.twin_geometry`) and this posture only as the seed of the
+  inverse kinematics that puts the fingertip there.
 The table height is not recorded: :func:`default_table_below_shoulder_m` estimates it from body height
 (seated acromion height 0.34 x H above a 0.45 m seat, a 0.74 m table), or pass your own.
 
@@ -39,7 +41,7 @@ from collections.abc import Sequence
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from motionsets.conventions import humerus_orientation, rot, shoulder_angles
+from motionsets.conventions import humerus_orientation, rot, shoulder_angles, ue_adl_to_sim
 
 __all__ = [
     "ACROSS_AZIMUTH_DEG",
@@ -47,7 +49,7 @@ __all__ = [
     "FORWARD_ELBOW_DEG",
     "START_AZIMUTH_DEG",
     "START_ELBOW_DEG",
-    "START_POSTURE_DEG",
+    "START_POSTURE_CHANNELS",
     "ProtocolEstimates",
     "ProtocolTargets",
     "default_table_below_shoulder_m",
@@ -59,15 +61,14 @@ __all__ = [
 ]
 
 START_ELBOW_DEG = 70.0
-#: The database's onset posture, simulator convention (motionsets-arm-v1), right arm, reach forward and across:
-#: medians over the 12 subjects of each subject's mean first sample (recomputed by estimate_start_posture).
-START_POSTURE_DEG = {
-    "shoulder_flexion_deg": 43.7,
-    "shoulder_abduction_deg": 17.0,
-    "shoulder_rotation_deg": -0.9,
-    "elbow_flexion_deg": 69.7,
-    "forearm_pronation_deg": 27.5,
-}
+#: The channels of :func:`estimate_start_posture` (the arm's five angles; the wrist is left straight).
+START_POSTURE_CHANNELS: tuple[str, ...] = (
+    "shoulder_flexion_deg",
+    "shoulder_abduction_deg",
+    "shoulder_rotation_deg",
+    "elbow_flexion_deg",
+    "forearm_pronation_deg",
+)
 START_AZIMUTH_DEG = -55.0
 FORWARD_ELBOW_DEG = 4.0
 ACROSS_ELBOW_DEG = 7.0
@@ -250,25 +251,29 @@ def estimate_from_real(episodes: Sequence, side: str = "right") -> ProtocolEstim
     )
 
 
-def estimate_start_posture(episodes: Sequence, side: str = "right") -> dict[str, float]:
-    """:data:`START_POSTURE_DEG` recomputed from ``ue-adl`` episodes (in the database's convention, as the
-    importer keeps them): per subject the mean first sample of its reach_forward and reach_across trials of
-    ``side``, converted to the simulator's convention, then the median over subjects (deg, 1 decimal)."""
-    from motionsets.conventions import ue_adl_to_sim
-
-    names = list(START_POSTURE_DEG)
+def estimate_start_posture(
+    episodes: Sequence, side: str = "right", exclude: Sequence[str] = ()
+) -> tuple[dict[str, float], tuple[str, ...]]:
+    """The database's onset posture, computed from ``ue-adl`` episodes (in the database's convention, as the
+    importer keeps them): per subject not in ``exclude``, the mean first sample of its reach_forward and
+    reach_across trials of ``side``, converted to the simulator's convention; then the median over those
+    subjects (deg, 1 decimal) of each of :data:`START_POSTURE_CHANNELS`. Returns (posture, the subjects used)."""
+    names = START_POSTURE_CHANNELS
+    left_out = set(exclude)
     per: dict[str, list[list[float]]] = {}
     for ep in episodes:
         m = ep.meta
-        if m.side != side or m.task not in ("reach_forward", "reach_across"):
+        if m.side != side or m.task not in ("reach_forward", "reach_across") or m.subject in left_out:
             continue
         first = {k: np.asarray(v)[:1] for k, v in ep.channels.items() if k.endswith("_deg")}
         sim = ue_adl_to_sim(first)
         per.setdefault(m.subject, []).append([float(sim[n][0]) for n in names])
     if not per:
-        raise ValueError(f"no reach_forward or reach_across trial of side {side!r}")
-    med = np.median([np.mean(v, axis=0) for v in per.values()], axis=0)
-    return {n: round(float(v), 1) for n, v in zip(names, med, strict=True)}
+        but = f" outside {sorted(left_out)}" if left_out else ""
+        raise ValueError(f"no reach_forward or reach_across trial of side {side!r}{but}")
+    subjects = tuple(sorted(per))
+    med = np.median([np.mean(per[s], axis=0) for s in subjects], axis=0)
+    return {n: round(float(v), 1) for n, v in zip(names, med, strict=True)}, subjects
 
 
 def fit_start_azimuth(

@@ -64,6 +64,18 @@ def test_start_azimuth_constant_is_the_median_fit_of_the_real_database():
 
 
 @pytest.mark.skipif(real_ue_adl_dir() is None, reason="UE_ADLdatabase not present")
-def test_start_posture_constant_is_the_real_onset_posture():
-    est = pr.estimate_start_posture(ue_adl.import_ue_adl(real_ue_adl_dir()).episodes)
-    assert est == pytest.approx(pr.START_POSTURE_DEG, abs=0.15)
+def test_start_posture_is_the_real_onset_posture_leaving_subjects_out():
+    episodes = ue_adl.import_ue_adl(real_ue_adl_dir()).episodes
+    posture, subjects = pr.estimate_start_posture(episodes)
+    assert tuple(posture) == pr.START_POSTURE_CHANNELS
+    if subjects == tuple(f"ADL{i:03d}" for i in range(1, 13)):  # the 12 of the module doc: its numbers
+        assert posture == pytest.approx({"shoulder_flexion_deg": 43.7, "shoulder_abduction_deg": 17.0,
+                                         "shoulder_rotation_deg": -0.9, "elbow_flexion_deg": 69.7,
+                                         "forearm_pronation_deg": 27.5}, abs=0.15)
+    left_out = subjects[0]
+    without, others = pr.estimate_start_posture(episodes, exclude=(left_out,))
+    assert others == subjects[1:]
+    mine = [e for e in episodes if e.meta.subject != left_out]
+    assert (without, others) == pr.estimate_start_posture(mine)
+    with pytest.raises(ValueError, match="outside"):
+        pr.estimate_start_posture(episodes, exclude=subjects)
