@@ -30,11 +30,21 @@ from motionsets.bench.windows import Windows
 def synthetic_windows(n: int, w: int, seed: int = 0) -> Windows:
     rng = np.random.default_rng(seed)
     t = np.linspace(0, 1, w)[None, :, None]
-    x = (30 * np.sin(2 * np.pi * (t + rng.random((n, 1, 3)))) + rng.normal(0, 1, (n, w, 3))).astype(np.float32)
+    x = (30 * np.sin(2 * np.pi * (t + rng.random((n, 1, 3)))) + rng.normal(0, 1, (n, w, 3))).astype(
+        np.float32
+    )
     y = np.concatenate([x[..., :1] * 1.5 + x[..., 1:2], 0.3 * x[..., 2:]], axis=-1).astype(np.float32)
-    return Windows(X=x, Y=y, episode=np.arange(n) // 100, t=np.arange(n) % 100 + w,
-                   inputs=("a", "b", "c"), outputs=("d", "e"), reference="absolute",
-                   episode_ids=tuple(str(i) for i in range(n // 100 + 1)), subjects=(None,) * (n // 100 + 1))
+    return Windows(
+        X=x,
+        Y=y,
+        episode=np.arange(n) // 100,
+        t=np.arange(n) % 100 + w,
+        inputs=("a", "b", "c"),
+        outputs=("d", "e"),
+        reference="absolute",
+        episode_ids=tuple(str(i) for i in range(n // 100 + 1)),
+        subjects=(None,) * (n // 100 + 1),
+    )
 
 
 def naive_epoch(win: Windows, batch: int = 64) -> float:
@@ -45,7 +55,7 @@ def naive_epoch(win: Windows, batch: int = 64) -> float:
     t0 = time.perf_counter()
     for i in range(0, len(X), batch):
         opt.zero_grad()
-        loss = ((net(X[i:i + batch])[:, -1] - Y[i:i + batch]) ** 2).mean()
+        loss = ((net(X[i : i + batch])[:, -1] - Y[i : i + batch]) ** 2).mean()
         loss.backward()
         opt.step()
     return time.perf_counter() - t0
@@ -63,8 +73,12 @@ def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("--windows", type=int, default=20000)
     p.add_argument("--threads", type=int, default=1)
-    p.add_argument("--naive-windows", type=int, default=None,
-                   help="time the naive loop on fewer windows and scale (default: all)")
+    p.add_argument(
+        "--naive-windows",
+        type=int,
+        default=None,
+        help="time the naive loop on fewer windows and scale (default: all)",
+    )
     a = p.parse_args()
     win = synthetic_windows(a.windows, 50)
     default_threads = torch.get_num_threads()
@@ -74,7 +88,9 @@ def main() -> None:
     print(f"windows {a.windows} x 50 steps; cpu bf16 {_bf16_available()}; default threads {default_threads}")
     print(f"naive epoch     : {t_naive:6.1f} s{f' (scaled from {nn} windows)' if nn != a.windows else ''}")
     print(f"benchmark epoch : {t_fast:6.1f} s  (fit incl. one validation pass; {info})")
-    print(f"ratio naive / benchmark = {t_naive / t_fast:.2f}x; target < 15 s: {'met' if t_fast < 15 else 'NOT met'}")
+    print(
+        f"ratio naive / benchmark = {t_naive / t_fast:.2f}x; target < 15 s: {'met' if t_fast < 15 else 'NOT met'}"
+    )
 
 
 if __name__ == "__main__":

@@ -48,13 +48,17 @@ def main() -> None:
         timings[hop] = time.perf_counter() - t0
     base, fast = timings[1], timings[a.hop]
     r1, rh = rmse_deg(fw.test.y_last, preds[1]), rmse_deg(fw.test.y_last, preds[a.hop])
-    print(f"human-sparse fold {fold.key} ({a.reference}): {len(fw.test)} test windows of 50 samples, "
-          f"{info['epochs']} epochs of training")
+    print(
+        f"human-sparse fold {fold.key} ({a.reference}): {len(fw.test)} test windows of 50 samples, "
+        f"{info['epochs']} epochs of training"
+    )
     print(f"one window per sample (hop 1): {base:6.2f} s")
     print(f"hop {a.hop:<2d}                       : {fast:6.2f} s")
     print(f"ratio hop 1 / hop {a.hop} = {base / fast:.1f}x")
-    print(f"RMSE (flexion, pronation) hop 1 {np.round(r1, 3).tolist()}, hop {a.hop} {np.round(rh, 3).tolist()}; "
-          f"largest |difference| of the predictions {np.abs(preds[1] - preds[a.hop]).max():.3f} deg")
+    print(
+        f"RMSE (flexion, pronation) hop 1 {np.round(r1, 3).tolist()}, hop {a.hop} {np.round(rh, 3).tolist()}; "
+        f"largest |difference| of the predictions {np.abs(preds[1] - preds[a.hop]).max():.3f} deg"
+    )
 
 
 if __name__ == "__main__":

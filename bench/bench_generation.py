@@ -19,14 +19,13 @@ import torch
 
 from generators.arm import build_model
 from generators.envs.reaching_v0 import OBSERVATION_SIZE
-from generators.policy_io import DeterministicActor, load_policy
-from schemas.task import ReachingTask
+from generators.policy_io import BUNDLED_POLICY, DeterministicActor, load_policy
 from generators.reaching import ReachingConfig, make_envs, split_movements
 from generators.rollout import rollout
-from generators.policy_io import BUNDLED_POLICY
 from motionsets.channels import SYNTHETIC_CHANNELS, specs
 from motionsets.provenance import make_provenance
 from motionsets.store import write_dataset
+from schemas.task import ReachingTask
 
 
 def raw_physics_rate(frames: int, frame_skip: int = 5) -> float:
@@ -59,11 +58,18 @@ def main() -> None:
     t1 = time.perf_counter()
     with tempfile.TemporaryDirectory() as root:
         for i, config in enumerate(configs):
-            chunk = records[i * args.reps:(i + 1) * args.reps]
+            chunk = records[i * args.reps : (i + 1) * args.reps]
             episodes = [e for rep, r in enumerate(chunk) for e in split_movements(r, rep, layout)]
-            write_dataset(f"bench-h{config.task.desk_height_m:.2f}", "1.0.0", episodes, specs(SYNTHETIC_CHANNELS),
-                          make_provenance("bench/bench_generation.py", config.model_dump(mode="json"), [0],
-                                          policy=provenance), root=root)
+            write_dataset(
+                f"bench-h{config.task.desk_height_m:.2f}",
+                "1.0.0",
+                episodes,
+                specs(SYNTHETIC_CHANNELS),
+                make_provenance(
+                    "bench/bench_generation.py", config.model_dump(mode="json"), [0], policy=provenance
+                ),
+                root=root,
+            )
     write_s = time.perf_counter() - t1
     generation_rate = frames / (rollout_s + write_s)
     physics_rate = raw_physics_rate(frames)

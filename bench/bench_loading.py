@@ -54,7 +54,6 @@ def build(root: Path, frames: int) -> Path:
         channels=specs(SYNTHETIC_CHANNELS),
         provenance=make_provenance("python bench/bench_loading.py", {"frames": frames}, [0]),
         root=root,
-
     )
 
 

@@ -51,8 +51,10 @@ def main() -> None:
             if busy is not None:
                 busy.kill()
         same = "identical arrays" if np.array_equal(a, b) else f"max difference {np.abs(a - b).max():.2e} deg"
-        print(f"{label}: torch {default_threads} threads {t_default:.2f} s, {ROLLOUT_TORCH_THREADS} thread "
-              f"{t_one:.2f} s, ratio {t_default / t_one:.2f} ({same})")
+        print(
+            f"{label}: torch {default_threads} threads {t_default:.2f} s, {ROLLOUT_TORCH_THREADS} thread "
+            f"{t_one:.2f} s, ratio {t_default / t_one:.2f} ({same})"
+        )
 
 
 if __name__ == "__main__":

@@ -19,9 +19,8 @@ import torch
 
 from generators.arm import JOINT_NAMES
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
-from generators.policy_io import load_policy
+from generators.policy_io import BUNDLED_POLICY, load_policy
 from generators.rollout import EpisodeRecord, rollout
-from generators.policy_io import BUNDLED_POLICY
 from generators.trajectory import PHASE_HOLD, PHASE_OUT
 from motionsets.kinematics import log_dimensionless_jerk, minimum_jerk, sparc, speed
 
@@ -47,8 +46,10 @@ def smoothness(record: EpisodeRecord) -> dict[str, float]:
         mj_ldlj.append(log_dimensionless_jerk(reference, FS))
     excursions = {}
     for j, name in enumerate(JOINT_NAMES):
-        per_move = [np.ptp(record.joint_angles_deg[record.movement_index == m, j])
-                    for m in np.unique(record.movement_index)]
+        per_move = [
+            np.ptp(record.joint_angles_deg[record.movement_index == m, j])
+            for m in np.unique(record.movement_index)
+        ]
         excursions[name] = float(np.mean(per_move))
     return {
         "sparc": float(np.mean(ours_sparc)),
@@ -73,11 +74,15 @@ def main() -> None:
         result = smoothness(record)
         print(f"== {path}")
         print(f"  tracking {result['tracking_error_cm']:.3f} cm")
-        print(f"  SPARC {result['sparc']:.3f} vs minimum-jerk {result['sparc_minimum_jerk']:.3f} "
-              f"(ratio {result['sparc_ratio']:.3f}; within 10% means <= 1.10)")
+        print(
+            f"  SPARC {result['sparc']:.3f} vs minimum-jerk {result['sparc_minimum_jerk']:.3f} "
+            f"(ratio {result['sparc_ratio']:.3f}; within 10% means <= 1.10)"
+        )
         print(f"  LDLJ  {result['ldlj']:.2f} vs minimum-jerk {result['ldlj_minimum_jerk']:.2f}")
-        print("  mean excursion per movement (deg): " + ", ".join(
-            f"{name} {result[f'excursion_{name}_deg']:.1f}" for name in JOINT_NAMES))
+        print(
+            "  mean excursion per movement (deg): "
+            + ", ".join(f"{name} {result[f'excursion_{name}_deg']:.1f}" for name in JOINT_NAMES)
+        )
 
 
 if __name__ == "__main__":

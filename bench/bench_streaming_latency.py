@@ -28,8 +28,17 @@ def _fitted():
     rng = np.random.default_rng(0)
     x = rng.normal(0, 20, (512, W, 3)).astype(np.float32)
     y = np.concatenate([x[..., :1], x[..., 1:2] * 0.5], -1).astype(np.float32)
-    win = Windows(X=x, Y=y, episode=np.zeros(512, int), t=np.arange(512), inputs=("a", "b", "c"),
-                  outputs=("d", "e"), reference="onset", episode_ids=("e",), subjects=(None,))
+    win = Windows(
+        X=x,
+        Y=y,
+        episode=np.zeros(512, int),
+        t=np.arange(512),
+        inputs=("a", "b", "c"),
+        outputs=("d", "e"),
+        reference="onset",
+        episode_ids=("e",),
+        subjects=(None,),
+    )
     m = get_model("cnn_lstm", seed=0, epochs=1, threads=1)
     m.fit(win, win)
     return m
@@ -65,11 +74,17 @@ def main() -> None:
         latency_ms(module, x[:200])  # warm the JIT
         lat = latency_ms(module, x, repeats=1, threads=1)
     print(f"samples {a.samples}, batch 1, 1 thread")
-    print(f"naive (window re-run, eager): p50 {np.percentile(naive, 50):.3f} ms  p99 {np.percentile(naive, 99):.3f} ms")
-    print(f"streaming (TorchScript, state carried): p50 {lat['p50_ms']:.3f} ms  p99 {lat['p99_ms']:.3f} ms  "
-          f"max {lat['max_ms']:.3f} ms  first sample after reset {lat['first_sample_ms']:.3f} ms")
-    print(f"ratio naive / streaming p50 = {np.percentile(naive, 50) / lat['p50_ms']:.1f}x; "
-          f"p99 < 0.5 ms: {'met' if lat['p99_ms'] < 0.5 else 'NOT met'}")
+    print(
+        f"naive (window re-run, eager): p50 {np.percentile(naive, 50):.3f} ms  p99 {np.percentile(naive, 99):.3f} ms"
+    )
+    print(
+        f"streaming (TorchScript, state carried): p50 {lat['p50_ms']:.3f} ms  p99 {lat['p99_ms']:.3f} ms  "
+        f"max {lat['max_ms']:.3f} ms  first sample after reset {lat['first_sample_ms']:.3f} ms"
+    )
+    print(
+        f"ratio naive / streaming p50 = {np.percentile(naive, 50) / lat['p50_ms']:.1f}x; "
+        f"p99 < 0.5 ms: {'met' if lat['p99_ms'] < 0.5 else 'NOT met'}"
+    )
 
 
 if __name__ == "__main__":

@@ -16,9 +16,8 @@ import torch
 
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
 from generators.ik_controller import IKController
-from generators.policy_io import load_policy
+from generators.policy_io import BUNDLED_POLICY, load_policy
 from generators.rollout import rollout, tracking_summary
-from generators.policy_io import BUNDLED_POLICY
 
 HEIGHTS = (0.75, 0.9, 1.05)
 
@@ -41,11 +40,16 @@ def main() -> None:
     print("controller      desk (m)  mean (cm)  worst target (cm)  palm (deg)")
     for name, by_height in results.items():
         for height, s in by_height.items():
-            print(f"{name:15} {height:8.2f}  {s['mean_error_cm']:9.3f}  {s['max_target_mean_error_cm']:17.3f}  "
-                  f"{s['mean_palm_err_deg']:10.1f}")
+            print(
+                f"{name:15} {height:8.2f}  {s['mean_error_cm']:9.3f}  {s['max_target_mean_error_cm']:17.3f}  "
+                f"{s['mean_palm_err_deg']:10.1f}"
+            )
     if "ik-feedforward" in results:
         for height in HEIGHTS:
-            ratio = results["policy"][height]["mean_error_cm"] / results["ik-feedforward"][height]["mean_error_cm"]
+            ratio = (
+                results["policy"][height]["mean_error_cm"]
+                / results["ik-feedforward"][height]["mean_error_cm"]
+            )
             print(f"policy / IK mean error at {height:.2f} m: {ratio:.2f}")
 
 

@@ -43,8 +43,13 @@ class WallClockEval(BaseCallback):
             t0 = time.perf_counter()
             error = evaluate_policy(self.model, self.config)[0.9]["mean_error_cm"]
             self.eval_s += time.perf_counter() - t0
-            self.curve.append({"steps": self.num_timesteps, "train_s": round(self.train_seconds(), 1),
-                               "mean_error_cm": round(error, 3)})
+            self.curve.append(
+                {
+                    "steps": self.num_timesteps,
+                    "train_s": round(self.train_seconds(), 1),
+                    "mean_error_cm": round(error, 3),
+                }
+            )
             print(f"    {self.curve[-1]}", flush=True)
         return self.train_seconds() < self.seconds
 
@@ -68,8 +73,10 @@ def main() -> None:
     config = TrainConfig()
     torch.set_num_threads(config.torch_threads)
     results = {}
-    for name, make in (("motionsets", lambda: build_model(config, make_vec_env(config))),
-                       ("sb3-default", lambda: sb3_default(config))):
+    for name, make in (
+        ("motionsets", lambda: build_model(config, make_vec_env(config))),
+        ("sb3-default", lambda: sb3_default(config)),
+    ):
         print(f"== {name}: {args.seconds:.0f} s of training", flush=True)
         model = make()
         callback = WallClockEval(config, args.seconds, args.eval_every)
@@ -86,11 +93,15 @@ def main() -> None:
     ours, base = results["motionsets"], results["sb3-default"]
     print("\nset-up        steps  steps/s  final error (cm)  time to 1 cm (s)")
     for name, r in results.items():
-        print(f"{name:12} {r['steps']:6d}  {r['steps_per_s']:7.1f}  {r['final_mean_error_cm']:16.3f}  "
-              f"{r['time_to_1cm_s']}")
+        print(
+            f"{name:12} {r['steps']:6d}  {r['steps_per_s']:7.1f}  {r['final_mean_error_cm']:16.3f}  "
+            f"{r['time_to_1cm_s']}"
+        )
     print(f"throughput ratio (motionsets / sb3-default): {ours['steps_per_s'] / base['steps_per_s']:.2f}")
-    print(f"final-error ratio (sb3-default / motionsets): "
-          f"{base['final_mean_error_cm'] / ours['final_mean_error_cm']:.2f}")
+    print(
+        f"final-error ratio (sb3-default / motionsets): "
+        f"{base['final_mean_error_cm'] / ours['final_mean_error_cm']:.2f}"
+    )
     if args.json:
         args.json.write_text(json.dumps(results, indent=2))
 

@@ -139,8 +139,9 @@ def solve_ik(
     starts = IK_STARTS if q_init is None else (q_init,)
     best_q, best_error = None, np.inf
     for start in starts:
-        q, error = _solve_ik_from(model, np.asarray(target_rel, float), np.asarray(start, float), palm_weight,
-                                  iterations, damping)
+        q, error = _solve_ik_from(
+            model, np.asarray(target_rel, float), np.asarray(start, float), palm_weight, iterations, damping
+        )
         if error < best_error - 1e-6:
             best_q, best_error = q, error
         if best_error < 1e-4:

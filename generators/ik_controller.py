@@ -24,8 +24,14 @@ POINT_VELOCITY = slice(27, 30)
 class IKController:
     """``predict(observations, deterministic=True) -> (actions, None)`` like an SB3 policy."""
 
-    def __init__(self, arm: ArmGeometry | None = None, action_scale_rad: float = 0.05, lead_s: float = 0.06,
-                 iterations: int = 20, palm_weight: float = 0.05):
+    def __init__(
+        self,
+        arm: ArmGeometry | None = None,
+        action_scale_rad: float = 0.05,
+        lead_s: float = 0.06,
+        iterations: int = 20,
+        palm_weight: float = 0.05,
+    ):
         self.model = build_model(arm or ArmGeometry())
         self.action_scale_rad = action_scale_rad
         self.lead_s = lead_s
@@ -41,7 +47,8 @@ class IKController:
         actions = np.empty((len(observations), 7), dtype=np.float32)
         for row, obs in enumerate(observations):
             target = obs[POINT] + self.lead_s * obs[POINT_VELOCITY]
-            q, _ = solve_ik(self.model, target, q_init=obs[Q], palm_weight=self.palm_weight,
-                            iterations=self.iterations)
+            q, _ = solve_ik(
+                self.model, target, q_init=obs[Q], palm_weight=self.palm_weight, iterations=self.iterations
+            )
             actions[row] = np.clip((q - obs[SETPOINT]) / self.action_scale_rad, -1.0, 1.0)
         return actions, None

@@ -7,8 +7,8 @@ from pathlib import Path
 
 from pydantic import ValidationError
 
-from schemas.layout import TargetLayout
 from schemas import MotionsetsError
+from schemas.layout import TargetLayout
 
 BUILTIN_LAYOUTS = {
     "circle8": lambda: TargetLayout.circle(8, 0.5),

@@ -12,7 +12,6 @@ from pydantic import ValidationError
 from motionsets.store import MotionsetsError, sha256_file
 from schemas.policy import PolicyProvenance
 
-
 #: The policy every generator uses unless told otherwise, shipped in the package, and its provenance.
 POLICY_DIR = Path(__file__).parent / "policies"
 BUNDLED_POLICY = POLICY_DIR / "reaching_sac_v0.zip"
@@ -35,7 +34,9 @@ def check_policy_file(policy_path: Path) -> None:
     if not policy_path.is_file():
         raise PolicyError(f"policy file {policy_path} does not exist")
     if not zipfile.is_zipfile(policy_path):
-        raise PolicyError(f"policy file {policy_path} is not a stable-baselines3 zip (corrupt or another format)")
+        raise PolicyError(
+            f"policy file {policy_path} is not a stable-baselines3 zip (corrupt or another format)"
+        )
 
 
 def read_provenance(policy_path: Path) -> PolicyProvenance | None:
@@ -69,8 +70,10 @@ def load_policy(policy_path: Path, expected_observation_size: int):
             )
     try:
         model = SAC.load(policy_path, device="cpu")
-    except Exception as error:  # noqa: BLE001 (SB3 raises many kinds for a damaged zip; all mean the same here)
-        raise PolicyError(f"policy file {policy_path} could not be loaded: {type(error).__name__}: {error}") from None
+    except Exception as error:
+        raise PolicyError(
+            f"policy file {policy_path} could not be loaded: {type(error).__name__}: {error}"
+        ) from None
     size = model.observation_space.shape
     if size != (expected_observation_size,):
         raise PolicyError(

@@ -35,8 +35,8 @@ from motionsets.threads import limit_threads
 from schemas import ArtifactValidationError, EpisodeMeta, MotionsetsError
 from schemas.layout import ArmGeometry, TargetLayout, Timing
 from schemas.policy import TrainConfig
-from schemas.task import ReachingTask
 from schemas.quality import QualityThresholds
+from schemas.task import ReachingTask
 from schemas.variation import ReachingVariation
 
 log = logging.getLogger("generators.reaching")
@@ -54,7 +54,9 @@ class ReachingConfig(BaseModel):
 
     task: ReachingTask = Field(default_factory=ReachingTask)
     reps: int = Field(4, ge=1, le=100, description="repetitions of the whole layout")
-    seed: int = Field(0, ge=0, le=2**20, description="seeds the small initial-posture noise of each repetition")
+    seed: int = Field(
+        0, ge=0, le=2**20, description="seeds the small initial-posture noise of each repetition"
+    )
     initial_noise_rad: float = Field(0.02, ge=0.0, le=0.2)
     policy: str | None = Field(None, description="policy zip (default: the bundled policy)")
     train_steps: int | None = Field(None, ge=1, description="train a fresh policy for this many steps first")
@@ -62,7 +64,8 @@ class ReachingConfig(BaseModel):
     dataset_id: str | None = Field(None, description="default: reaching-<layout>-h<height>[-arm<hash>]")
     thresholds: QualityThresholds = Field(default_factory=QualityThresholds)
     keep_poor_quality: bool = Field(
-        False, description="publish a dataset below the quality thresholds, marked as such in its manifest and card"
+        False,
+        description="publish a dataset below the quality thresholds, marked as such in its manifest and card",
     )
 
     @field_validator("version")
@@ -93,18 +96,25 @@ def parse_arm(text: str | None) -> ArmGeometry:
         try:
             height, mass = (float(part) for part in text.split(","))
         except ValueError:
-            raise ValueError(f"--arm {text!r}: expected HEIGHT_M,MASS_KG such as 1.62,58 or a JSON file") from None
+            raise ValueError(
+                f"--arm {text!r}: expected HEIGHT_M,MASS_KG such as 1.62,58 or a JSON file"
+            ) from None
         return ArmGeometry.from_body(height, mass)
     path = Path(text)
     if not path.is_file():
-        raise ValueError(f"--arm {text!r}: no such file (expected HEIGHT_M,MASS_KG or an ArmGeometry JSON file)")
+        raise ValueError(
+            f"--arm {text!r}: no such file (expected HEIGHT_M,MASS_KG or an ArmGeometry JSON file)"
+        )
     return ArmGeometry.model_validate(json.loads(path.read_text()))
 
 
 def make_envs(config: ReachingConfig) -> list:
     from generators.envs.reaching_v0 import ReachingEnv
 
-    return [ReachingEnv.from_task(config.task, initial_noise_rad=config.initial_noise_rad) for _ in range(config.reps)]
+    return [
+        ReachingEnv.from_task(config.task, initial_noise_rad=config.initial_noise_rad)
+        for _ in range(config.reps)
+    ]
 
 
 def split_movements(record, rep: int, layout: TargetLayout) -> list[Episode]:
@@ -177,8 +187,9 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
     if config.train_steps is not None:
         from generators.train import run as train_policy
 
-        policy_path = train_policy(train_config_of(config), (out or Path("runs")) / f"policy-{config.train_steps}",
-                                   progress_bar=True)
+        policy_path = train_policy(
+            train_config_of(config), (out or Path("runs")) / f"policy-{config.train_steps}", progress_bar=True
+        )
     else:
         policy_path = policy_path_of(config)
     from generators.envs.reaching_v0 import OBSERVATION_SIZE
@@ -188,8 +199,14 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
     records = rollout(DeterministicActor(policy), make_envs(config), seeds=config.seeds)
     episodes = [ep for rep, record in enumerate(records) for ep in split_movements(record, rep, task.layout)]
     summary = tracking_summary(records)
-    quality = assess(episodes, task, policy_train_config(config), config.thresholds,
-                     mean_palm_err_deg=summary["mean_palm_err_deg"], keep=config.keep_poor_quality)
+    quality = assess(
+        episodes,
+        task,
+        policy_train_config(config),
+        config.thresholds,
+        mean_palm_err_deg=summary["mean_palm_err_deg"],
+        keep=config.keep_poor_quality,
+    )
 
     provenance = make_provenance(
         command=command or command_line(PROG, {"--height": f"{task.desk_height_m:.2f}"}),
@@ -211,7 +228,9 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
         license="MIT",
         root=out,
     )
-    print_summary(path, summary, len(episodes), sum(ep.n_frames for ep in episodes), time.perf_counter() - started)
+    print_summary(
+        path, summary, len(episodes), sum(ep.n_frames for ep in episodes), time.perf_counter() - started
+    )
     if quality.problems:
         print("  KEPT ALTHOUGH BELOW THE QUALITY THRESHOLDS (its manifest and card say so):")
         for problem in quality.problems:
@@ -222,8 +241,10 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
 def print_summary(path: Path, summary: dict, n_episodes: int, n_frames: int, seconds: float) -> None:
     print(f"dataset: {path}")
     print(f"  {n_episodes} movements, {n_frames} frames at 100 Hz, built in {seconds:.1f} s")
-    print(f"  tracking: mean {summary['mean_error_cm']:.3f} cm, 95th percentile {summary['p95_error_cm']:.3f} cm, "
-          f"palm {summary['mean_palm_err_deg']:.1f} deg from down")
+    print(
+        f"  tracking: mean {summary['mean_error_cm']:.3f} cm, 95th percentile {summary['p95_error_cm']:.3f} cm, "
+        f"palm {summary['mean_palm_err_deg']:.1f} deg from down"
+    )
     print("  target  mean error (cm)")
     for target, error in summary["per_target_mean_error_cm"].items():
         print(f"  {target:>6}  {error:.3f}")
@@ -232,12 +253,18 @@ def print_summary(path: Path, summary: dict, n_episodes: int, n_frames: int, sec
 def build_parser() -> argparse.ArgumentParser:
     fields = ReachingConfig.model_fields
     task_fields = ReachingTask.model_fields
-    parser = argparse.ArgumentParser(prog=f"python -m {PROG}", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    parser.add_argument("--height", type=float, default=task_fields["desk_height_m"].default,
-                        help=task_fields["desk_height_m"].description)
-    parser.add_argument("--layout", default="circle8",
-                        help="circle8, circle<N>, circle<N>-d<diameter>, or a layout JSON file")
+    parser = argparse.ArgumentParser(
+        prog=f"python -m {PROG}", description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter
+    )
+    parser.add_argument(
+        "--height",
+        type=float,
+        default=task_fields["desk_height_m"].default,
+        help=task_fields["desk_height_m"].description,
+    )
+    parser.add_argument(
+        "--layout", default="circle8", help="circle8, circle<N>, circle<N>-d<diameter>, or a layout JSON file"
+    )
     parser.add_argument("--reps", type=int, default=fields["reps"].default, help=fields["reps"].description)
     parser.add_argument("--arm", help="HEIGHT_M,MASS_KG (Winter proportions) or an ArmGeometry JSON file")
     parser.add_argument("--seed", type=int, default=fields["seed"].default, help=fields["seed"].description)
@@ -246,7 +273,9 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--train-steps", type=int, help=fields["train_steps"].description)
     parser.add_argument("--version", default=fields["version"].default, help=fields["version"].description)
     parser.add_argument("--dataset-id", help=fields["dataset_id"].description)
-    parser.add_argument("--keep-poor-quality", action="store_true", help=fields["keep_poor_quality"].description)
+    parser.add_argument(
+        "--keep-poor-quality", action="store_true", help=fields["keep_poor_quality"].description
+    )
     return parser
 
 
@@ -278,13 +307,22 @@ def command_of(args: argparse.Namespace) -> str:
     """The command that remakes this dataset: the options given, in a canonical form (``--out`` left out)."""
     parser = build_parser()
     given = {
-        "--layout": args.layout, "--reps": args.reps, "--arm": args.arm, "--seed": args.seed,
-        "--policy": args.policy, "--train-steps": args.train_steps, "--version": args.version,
-        "--dataset-id": args.dataset_id, "--keep-poor-quality": args.keep_poor_quality,
+        "--layout": args.layout,
+        "--reps": args.reps,
+        "--arm": args.arm,
+        "--seed": args.seed,
+        "--policy": args.policy,
+        "--train-steps": args.train_steps,
+        "--version": args.version,
+        "--dataset-id": args.dataset_id,
+        "--keep-poor-quality": args.keep_poor_quality,
     }
     options = {"--height": f"{args.height:.2f}"}
-    options |= {flag: value for flag, value in given.items()
-                if value != parser.get_default(flag.removeprefix("--").replace("-", "_"))}
+    options |= {
+        flag: value
+        for flag, value in given.items()
+        if value != parser.get_default(flag.removeprefix("--").replace("-", "_"))
+    }
     return command_line(PROG, options)
 
 

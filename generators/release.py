@@ -38,7 +38,9 @@ RELEASE_HEIGHTS_M = (0.75, 0.90, 1.05)
 
 
 def release_configs() -> list[ReachingConfig]:
-    return [ReachingConfig(task=ReachingTask(desk_height_m=h), version=DATASET_VERSION) for h in RELEASE_HEIGHTS_M]
+    return [
+        ReachingConfig(task=ReachingTask(desk_height_m=h), version=DATASET_VERSION) for h in RELEASE_HEIGHTS_M
+    ]
 
 
 def release_command(config: ReachingConfig) -> str:
@@ -85,8 +87,10 @@ def check_releases(shipped_root: Path) -> list[str]:
             want, got = _masked(shipped), _masked(rebuilt)
             for name in sorted(set(want) | set(got)):
                 if want.get(name) != got.get(name):
-                    problems.append(f"{config.resolved_dataset_id}@{config.version}: {name} differs from the "
-                                    "shipped release")
+                    problems.append(
+                        f"{config.resolved_dataset_id}@{config.version}: {name} differs from the "
+                        "shipped release"
+                    )
         for old in sorted(p for p in shipped_root.glob("*/*") if p.is_dir()):
             if old.name != DATASET_VERSION:
                 problems.append(f"{old}: a release of another version than {DATASET_VERSION} is shipped")
@@ -98,8 +102,11 @@ def _utc_epoch(text: str) -> float:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m generators.release", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser = argparse.ArgumentParser(
+        prog="python -m generators.release",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     parser.add_argument("--check", action="store_true", help="rebuild the shipped releases aside and compare")
     args = parser.parse_args(argv)
     limit_threads()
@@ -108,8 +115,11 @@ def main(argv: list[str] | None = None) -> int:
         for problem in problems:
             print(f"error: {problem}", file=sys.stderr)
         if problems:
-            print("today's code does not rebuild the shipped releases: publish them as a new version (bump "
-                  "generators.reaching.DATASET_VERSION, then python -m generators.release)", file=sys.stderr)
+            print(
+                "today's code does not rebuild the shipped releases: publish them as a new version (bump "
+                "generators.reaching.DATASET_VERSION, then python -m generators.release)",
+                file=sys.stderr,
+            )
             return 1
         print(f"every shipped release ({len(release_configs())}) is rebuilt byte for byte by today's code")
         return 0

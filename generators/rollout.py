@@ -49,7 +49,9 @@ class EpisodeRecord:
 class _Recorder:
     def __init__(self, env: ReachingEnv):
         self.env = env
-        self.rows: dict[str, list] = {k: [] for k in ("time", "q", "tip", "point", "target", "phase", "move", "palm")}
+        self.rows: dict[str, list] = {
+            k: [] for k in ("time", "q", "tip", "point", "target", "phase", "move", "palm")
+        }
         self.actions: list[np.ndarray] = []
 
     def record(self, info: dict, palm_err_rad: float) -> None:
@@ -65,7 +67,7 @@ class _Recorder:
 
     def finish(self) -> EpisodeRecord:
         r = self.rows
-        actions = np.array(self.actions + [np.zeros(len(JOINT_NAMES))], dtype=np.float32)
+        actions = np.array([*self.actions, np.zeros(len(JOINT_NAMES))], dtype=np.float32)
         return EpisodeRecord(
             time_s=np.array(r["time"]),
             joint_angles_deg=np.array(r["q"]),
@@ -121,9 +123,7 @@ def tracking_summary(records: list[EpisodeRecord]) -> dict:
     errors = np.concatenate([r.tracking_error_m for r in records])
     targets = np.concatenate([r.target_id for r in records])
     palm = np.concatenate([r.palm_err_deg for r in records])
-    per_target = {
-        int(t): float(errors[targets == t].mean() * 100) for t in np.unique(targets) if t != 0
-    }
+    per_target = {int(t): float(errors[targets == t].mean() * 100) for t in np.unique(targets) if t != 0}
     return {
         "mean_error_cm": float(errors.mean() * 100),
         "p95_error_cm": float(np.percentile(errors, 95) * 100),

@@ -28,8 +28,8 @@ from stable_baselines3.common.utils import FloatSchedule
 from stable_baselines3.common.vec_env import DummyVecEnv
 
 from generators.envs.reaching_v0 import ReachingEnv
-from generators.rollout import rollout, tracking_summary
 from generators.policy_io import BUNDLED_POLICY, BUNDLED_PROVENANCE, POLICY_DIR
+from generators.rollout import rollout, tracking_summary
 from motionsets.commands import add_config_arguments, config_from_arguments
 from motionsets.store import sha256_file
 from schemas import MotionsetsError
@@ -37,7 +37,6 @@ from schemas.layout import ArmGeometry
 from schemas.policy import PolicyProvenance, TrainConfig
 
 log = logging.getLogger(__name__)
-
 
 
 def make_training_env(config: TrainConfig, rank: int) -> ReachingEnv:
@@ -64,8 +63,14 @@ def make_vec_env(config: TrainConfig) -> DummyVecEnv:
 def evaluate_policy(policy, config: TrainConfig, desk_heights_m=(0.9,), seed: int = 0) -> dict:
     """Deterministic tracking on the config's layout (circle8) at each desk height, default arm."""
     envs = [
-        ReachingEnv(layout=config.layout, desk_height_m=h, arm=ArmGeometry(), timing=config.timing,
-                    reward_weights=config.reward_weights, action_scale_rad=config.action_scale_rad)
+        ReachingEnv(
+            layout=config.layout,
+            desk_height_m=h,
+            arm=ArmGeometry(),
+            timing=config.timing,
+            reward_weights=config.reward_weights,
+            action_scale_rad=config.action_scale_rad,
+        )
         for h in desk_heights_m
     ]
     records = rollout(policy, envs, seeds=[seed] * len(envs))
@@ -137,8 +142,10 @@ class TrackingLog(BaseCallback):
             writer.writerow(row)
         for key in ("mean_error_cm", "mean_palm_err_deg"):
             self.logger.record(f"tracking/{key}", row[key])
-        log.info("steps %d  train %.0fs  tracking %.3f cm  palm %.1f deg", *[row[k] for k in
-                 ("steps", "train_wall_s", "mean_error_cm", "mean_palm_err_deg")])
+        log.info(
+            "steps %d  train %.0fs  tracking %.3f cm  palm %.1f deg",
+            *[row[k] for k in ("steps", "train_wall_s", "mean_error_cm", "mean_palm_err_deg")],
+        )
         return row
 
 
@@ -181,7 +188,13 @@ def build_model(config: TrainConfig, env: DummyVecEnv) -> SAC:
 
 
 def write_policy_provenance(
-    policy_path: Path, config: TrainConfig, steps: int, wall_s: float, evaluation: dict, curve: list, command: str
+    policy_path: Path,
+    config: TrainConfig,
+    steps: int,
+    wall_s: float,
+    evaluation: dict,
+    curve: list,
+    command: str,
 ) -> Path:
     from motionsets.provenance import code_revision, package_versions
 
@@ -216,8 +229,13 @@ def final_evaluation(policy, config: TrainConfig) -> dict[str, float]:
     return figures
 
 
-def run(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: bool = True,
-        command: str | None = None) -> Path:
+def run(
+    config: TrainConfig,
+    out_dir: Path,
+    resume: bool = False,
+    progress_bar: bool = True,
+    command: str | None = None,
+) -> Path:
     """Train (or resume), save ``policy.zip`` + provenance in ``out_dir``; returns the policy path."""
     torch.set_num_threads(config.torch_threads)
     out_dir.mkdir(parents=True, exist_ok=True)
@@ -249,15 +267,26 @@ def run(config: TrainConfig, out_dir: Path, resume: bool = False, progress_bar: 
     trained_steps = int(model.num_timesteps)
     final_error = callback.evaluate()["mean_error_cm"]
     if callback.best_path.exists() and callback.best_error_cm < final_error:
-        log.info("shipping the best evaluated policy (%d steps, %.3f cm), not the last (%.3f cm)",
-                 callback.best_steps, callback.best_error_cm, final_error)
+        log.info(
+            "shipping the best evaluated policy (%d steps, %.3f cm), not the last (%.3f cm)",
+            callback.best_steps,
+            callback.best_error_cm,
+            final_error,
+        )
         model = SAC.load(callback.best_path, device="cpu")
     model.save(policy_path)
     evaluation = final_evaluation(model, config)
     evaluation["selected_at_steps"] = float(model.num_timesteps)
     log.info("final evaluation: %s", evaluation)
-    write_policy_provenance(policy_path, config, trained_steps, wall, evaluation, callback.curve,
-                            command or " ".join(["python -m generators.train", *sys.argv[1:]]))
+    write_policy_provenance(
+        policy_path,
+        config,
+        trained_steps,
+        wall,
+        evaluation,
+        callback.curve,
+        command or " ".join(["python -m generators.train", *sys.argv[1:]]),
+    )
     return policy_path
 
 
@@ -271,10 +300,17 @@ def bundle(policy_path: Path) -> None:
 
 
 def main(argv: list[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m generators.train", description=__doc__,
-                                     formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_config_arguments(parser, TrainConfig, defaults=False, skip=("learning_rate_steps", "net_arch", "arm",
-                                                                   "timing", "reward_weights", "variation"))
+    parser = argparse.ArgumentParser(
+        prog="python -m generators.train",
+        description=__doc__,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    add_config_arguments(
+        parser,
+        TrainConfig,
+        defaults=False,
+        skip=("learning_rate_steps", "net_arch", "arm", "timing", "reward_weights", "variation"),
+    )
     parser.add_argument("--config", type=Path, help="a TrainConfig JSON file (flags override it)")
     parser.add_argument("--out", type=Path, default=Path("runs/sac"), help="run folder")
     parser.add_argument("--resume", action="store_true", help="continue from <out>/checkpoints/latest.zip")

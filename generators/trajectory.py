@@ -9,12 +9,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from motionsets.channels import PHASE_BACK, PHASE_HOLD, PHASE_OUT, PHASE_PAUSE
 from schemas import MotionsetsError
 from schemas.layout import ArmGeometry, TargetLayout, Timing
 from schemas.task import describe_heights, layout_points_m, reach_problems
 from schemas.task import reachable_desk_heights as reachable_intervals
-
-from motionsets.channels import PHASE_BACK, PHASE_HOLD, PHASE_OUT, PHASE_PAUSE
 
 
 class UnreachableLayoutError(MotionsetsError, ValueError):
@@ -31,7 +30,9 @@ def centre_position(layout: TargetLayout, desk_height_m: float, geometry: ArmGeo
     return np.array(layout_points_m(layout, desk_height_m, geometry)[0])
 
 
-def target_positions(layout: TargetLayout, desk_height_m: float, geometry: ArmGeometry) -> dict[int, np.ndarray]:
+def target_positions(
+    layout: TargetLayout, desk_height_m: float, geometry: ArmGeometry
+) -> dict[int, np.ndarray]:
     points = layout_points_m(layout, desk_height_m, geometry)
     return {t.id: np.array(points[t.id]) for t in layout.targets}
 
@@ -50,7 +51,8 @@ def check_reachable(layout: TargetLayout, desk_height_m: float, geometry: ArmGeo
     problems = reach_problems(layout, desk_height_m, geometry)
     if problems:
         raise UnreachableLayoutError(
-            f"layout {layout.name!r} at desk height {desk_height_m:.2f} m: " + "; ".join(problems)
+            f"layout {layout.name!r} at desk height {desk_height_m:.2f} m: "
+            + "; ".join(problems)
             + f". Reachable desk heights for this layout and arm: "
             f"{describe_heights(reachable_intervals(layout, geometry))}"
         )
@@ -112,7 +114,9 @@ def build_schedule(
         ]
         counts = [n_pause, n_out, n_hold, n_back]
         positions.extend(segment)
-        target_ids.append(np.concatenate([np.zeros(n_pause, int), np.full(n_out + n_hold + n_back, target_id)]))
+        target_ids.append(
+            np.concatenate([np.zeros(n_pause, int), np.full(n_out + n_hold + n_back, target_id)])
+        )
         phases.append(np.repeat([PHASE_PAUSE, PHASE_OUT, PHASE_HOLD, PHASE_BACK], counts))
         movements.append(np.full(sum(counts), movement))
     # a final pause so the last return settles before the episode ends

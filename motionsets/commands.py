@@ -42,7 +42,11 @@ def flag_of(field_name: str) -> str:
 
 
 def add_config_arguments(
-    parser: argparse.ArgumentParser, model: type[BaseModel], *, skip: Iterable[str] = (), defaults: bool = True
+    parser: argparse.ArgumentParser,
+    model: type[BaseModel],
+    *,
+    skip: Iterable[str] = (),
+    defaults: bool = True,
 ) -> None:
     """One option per field of ``model`` (CleanRL's habit: the field descriptions are the help): a ``bool`` as
     a bare flag, a ``Literal`` with its choices, any other field as text that the model parses. ``defaults``
@@ -53,8 +57,12 @@ def add_config_arguments(
             continue
         help_text = field.description or ""
         if field.annotation is bool:
-            parser.add_argument(flag_of(name), action="store_true", default=None if not defaults else field.default,
-                                help=help_text)
+            parser.add_argument(
+                flag_of(name),
+                action="store_true",
+                default=None if not defaults else field.default,
+                help=help_text,
+            )
             continue
         choices = get_args(field.annotation) if get_origin(field.annotation) is Literal else None
         default = field.get_default(call_default_factory=True) if defaults else None
@@ -62,10 +70,14 @@ def add_config_arguments(
         parser.add_argument(flag_of(name), default=default, choices=choices, help=help_text + shown)
 
 
-def config_from_arguments(model: type[M], args: argparse.Namespace, base: Mapping[str, Any] | None = None) -> M:
+def config_from_arguments(
+    model: type[M], args: argparse.Namespace, base: Mapping[str, Any] | None = None
+) -> M:
     """The parsed options as ``model`` (over ``base``, e.g. a config file; options left ``None`` are not set).
     Raises :class:`schemas.ArtifactValidationError` listing every bad value."""
-    given = {name: value for name, value in vars(args).items() if name in model.model_fields and value is not None}
+    given = {
+        name: value for name, value in vars(args).items() if name in model.model_fields and value is not None
+    }
     try:
         return model.model_validate(dict(base or {}) | given)
     except ValidationError as error:

@@ -37,7 +37,9 @@ def tracking_quality(episodes: Sequence) -> dict[str, float | int | None]:
 
 
 def joint_limit_fractions(
-    episodes: Sequence, limits_deg: Mapping[str, tuple[float, float]], margin_deg: float = JOINT_LIMIT_MARGIN_DEG
+    episodes: Sequence,
+    limits_deg: Mapping[str, tuple[float, float]],
+    margin_deg: float = JOINT_LIMIT_MARGIN_DEG,
 ) -> tuple[float, dict[str, float]]:
     """The fraction of frames with any joint within ``margin_deg`` of a limit, and that fraction per joint
     (``limits_deg``: channel name -> (low, high) in degrees)."""

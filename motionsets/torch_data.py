@@ -83,5 +83,7 @@ def window_dataloader(
 
     ``shuffle`` draws a new permutation each epoch from a generator seeded with ``seed``: the sequence of
     epochs is reproducible."""
-    sampler = BatchIndexSampler(len(dataset), batch_size, shuffle, drop_last, torch.Generator().manual_seed(seed))
+    sampler = BatchIndexSampler(
+        len(dataset), batch_size, shuffle, drop_last, torch.Generator().manual_seed(seed)
+    )
     return WindowLoader(dataset, batch_size=None, sampler=sampler, num_workers=num_workers)

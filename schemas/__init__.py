@@ -12,10 +12,10 @@ from schemas._base import (
     DATASET_ID_PATTERN,
     EPISODE_ID_PATTERN,
     SEMVER_PATTERN,
-    MotionsetsError,
     Artifact,
     ArtifactError,
     ArtifactValidationError,
+    MotionsetsError,
     SchemaVersionError,
     SchemaVersionWarning,
     check_schema_version,
@@ -31,9 +31,9 @@ from schemas.layout import MAX_TARGETS, ArmGeometry, RewardWeights, Target, Targ
 from schemas.manifest import Counts, DatasetManifest, FileEntry, ManifestEpisode, StorageInfo
 from schemas.policy import PolicyProvenance, TrainConfig
 from schemas.provenance import Provenance, SourceInfo
+from schemas.quality import DatasetQuality, QualityThresholds
 from schemas.reach_geometry import MarkerCheckReport, ReachGeometry
 from schemas.task import ReachingTask, TaskVariation
-from schemas.quality import DatasetQuality, QualityThresholds
 from schemas.variation import ReachingVariation, TwinVariation, Variation
 
 __all__ = [
@@ -91,5 +91,3 @@ __all__ = [
     "unit_from_name",
     "upgrade_v1",
 ]
-
-

@@ -57,7 +57,9 @@ class ArtifactValidationError(ArtifactError):
         super().__init__(f"{source}: {n} problem{'s' if n != 1 else ''} in {model_name}:\n{lines}")
 
     @classmethod
-    def from_pydantic(cls, err: pydantic.ValidationError, source: str, model_name: str) -> ArtifactValidationError:
+    def from_pydantic(
+        cls, err: pydantic.ValidationError, source: str, model_name: str
+    ) -> ArtifactValidationError:
         problems: list[str] = []
         for e in err.errors(include_url=False):
             loc = ".".join(str(p) for p in e["loc"]) or "(root)"

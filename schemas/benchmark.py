@@ -54,7 +54,9 @@ class Metric(BaseModel):
 
     mean: float = Field(description="mean over subjects of each subject's mean over seeds")
     std_subjects: float = Field(ge=0, description="population std over subjects of the per-subject means")
-    std_seeds: float = Field(ge=0, description="std over seeds of the per-seed means over subjects (0: one seed)")
+    std_seeds: float = Field(
+        ge=0, description="std over seeds of the per-seed means over subjects (0: one seed)"
+    )
     per_subject: dict[str, float] = Field(
         default_factory=dict,
         description="subject -> mean over seeds. The test subject; in the cross-subject scenarios (human-sparse, "
@@ -67,7 +69,9 @@ class Metric(BaseModel):
 
     @model_validator(mode="after")
     def _finite(self) -> Metric:
-        check_finite_floats({"mean": self.mean, "std_subjects": self.std_subjects, "std_seeds": self.std_seeds})
+        check_finite_floats(
+            {"mean": self.mean, "std_subjects": self.std_subjects, "std_seeds": self.std_seeds}
+        )
         check_finite_floats(self.per_subject)
         for train, tests in self.cross_subject.items():
             check_finite_floats({f"{train}>{test}": v for test, v in tests.items()})
@@ -125,9 +129,13 @@ def upgrade_v1(data: Mapping[str, Any]) -> dict[str, Any]:
                 cross[train][test] = value
             else:
                 per_subject[tail] = value
-        metrics[name] = {"mean": flat[name], "std_subjects": flat.get(f"{name}_std_subjects", 0.0),
-                         "std_seeds": flat.get(f"{name}_std_seeds", 0.0), "per_subject": per_subject,
-                         "cross_subject": dict(cross)}
+        metrics[name] = {
+            "mean": flat[name],
+            "std_subjects": flat.get(f"{name}_std_subjects", 0.0),
+            "std_seeds": flat.get(f"{name}_std_seeds", 0.0),
+            "per_subject": per_subject,
+            "cross_subject": dict(cross),
+        }
     return {**data, "schema_version": BENCHMARK_SCHEMA_VERSION, "metrics": metrics}
 
 

@@ -49,7 +49,9 @@ class ArmGeometry(_Strict):
     upper_arm_m: float = Field(
         round(WINTER_LENGTH_FRACTION["upper_arm"] * DEFAULT_BODY_HEIGHT_M, 4), gt=0.15, lt=0.5
     )
-    forearm_m: float = Field(round(WINTER_LENGTH_FRACTION["forearm"] * DEFAULT_BODY_HEIGHT_M, 4), gt=0.1, lt=0.45)
+    forearm_m: float = Field(
+        round(WINTER_LENGTH_FRACTION["forearm"] * DEFAULT_BODY_HEIGHT_M, 4), gt=0.1, lt=0.45
+    )
     hand_m: float = Field(round(WINTER_LENGTH_FRACTION["hand"] * DEFAULT_BODY_HEIGHT_M, 4), gt=0.08, lt=0.3)
     body_mass_kg: float = Field(DEFAULT_BODY_MASS_KG, gt=25, lt=200)
     shoulder_height_m: float = Field(1.20, gt=0.6, lt=1.8)
@@ -75,7 +77,9 @@ class Target(_Strict):
     """One target: its id (1-based, as in the study) and its position relative to the layout's centre."""
 
     id: int = Field(ge=1)
-    offset_m: tuple[float, float, float] = Field(description="dx forward, dy left, dz up from the centre, metres")
+    offset_m: tuple[float, float, float] = Field(
+        description="dx forward, dy left, dz up from the centre, metres"
+    )
 
 
 class TargetLayout(_Strict):
@@ -125,7 +129,8 @@ class TargetLayout(_Strict):
             dx, dy = radius * math.cos(angle), radius * math.sin(angle)
             targets.append(Target(id=i + 1, offset_m=(round(dx, 9), round(dy, 9), 0.0)))
         return cls(
-            name=name or (f"circle{n_targets}" if diameter_m == 0.5 else f"circle{n_targets}-d{diameter_m:g}"),
+            name=name
+            or (f"circle{n_targets}" if diameter_m == 0.5 else f"circle{n_targets}-d{diameter_m:g}"),
             centre_forward_m=centre_forward_m,
             centre_left_m=centre_left_m,
             targets=tuple(targets),

@@ -18,8 +18,12 @@ class TrainConfig(BaseModel):
     schema_version: str = POLICY_SCHEMA_VERSION
     total_steps: int = Field(500_000, ge=1, description="environment steps, summed over the parallel envs")
     seed: int = Field(0, description="seeds the envs, the networks and the replay sampling")
-    n_envs: int = Field(4, ge=1, le=64, description="parallel envs (DummyVecEnv: one process, batched policy)")
-    learning_rate: float = Field(1e-3, gt=0, description="learning rate until the first learning_rate_steps entry")
+    n_envs: int = Field(
+        4, ge=1, le=64, description="parallel envs (DummyVecEnv: one process, batched policy)"
+    )
+    learning_rate: float = Field(
+        1e-3, gt=0, description="learning rate until the first learning_rate_steps entry"
+    )
     learning_rate_steps: list[tuple[int, float]] = Field(
         default_factory=lambda: [(225_000, 3e-4), (400_000, 1e-4)],
         description="(from this step on, this learning rate): a fast start, then finer steps for millimetre precision",
@@ -29,7 +33,9 @@ class TrainConfig(BaseModel):
     learning_starts: int = Field(2_000, ge=0)
     gamma: float = Field(0.95, gt=0, lt=1, description="short horizon: tracking needs no long-term credit")
     tau: float = Field(0.01, gt=0, le=1)
-    train_freq: int = Field(1, ge=1, description="vec-env steps between updates (each vec step = n_envs frames)")
+    train_freq: int = Field(
+        1, ge=1, description="vec-env steps between updates (each vec step = n_envs frames)"
+    )
     gradient_steps: int = Field(1, ge=1)
     net_arch: list[int] = Field(default_factory=lambda: [256, 256])
     torch_threads: int = Field(
@@ -62,5 +68,7 @@ class PolicyProvenance(BaseModel):
     package_versions: dict[str, str]
     code_revision: str
     created_utc: str
-    evaluation: dict[str, float] = Field(default_factory=dict, description="tracking figures of the final policy")
+    evaluation: dict[str, float] = Field(
+        default_factory=dict, description="tracking figures of the final policy"
+    )
     learning_curve: list[dict[str, float]] = Field(default_factory=list)

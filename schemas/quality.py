@@ -29,7 +29,9 @@ class DatasetQuality(_Strict):
     schema_version: str = QUALITY_SCHEMA_VERSION
     mean_error_cm: float = Field(ge=0, description="mean fingertip-to-point distance over every frame")
     p95_error_cm: float = Field(ge=0, description="95th percentile of that distance")
-    worst_target_id: int | None = Field(description="the target with the largest mean distance (None: no target)")
+    worst_target_id: int | None = Field(
+        description="the target with the largest mean distance (None: no target)"
+    )
     worst_target_mean_error_cm: float = Field(ge=0, description="that target's mean distance")
     mean_palm_err_deg: float | None = Field(None, ge=0, description="mean palm angle from straight down")
     joint_limit_fraction: float = Field(ge=0, le=1, description="frames with any joint at a limit")
@@ -43,7 +45,9 @@ class DatasetQuality(_Strict):
         default_factory=list, description="each way the task lies outside that distribution"
     )
     thresholds: QualityThresholds = Field(default_factory=QualityThresholds)
-    problems: list[str] = Field(default_factory=list, description="every threshold this dataset does not meet")
+    problems: list[str] = Field(
+        default_factory=list, description="every threshold this dataset does not meet"
+    )
     kept_despite_problems: bool = Field(False, description="published on request although it has problems")
 
     @property

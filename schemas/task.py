@@ -115,9 +115,14 @@ def reachable_desk_heights(layout: TargetLayout, arm: ArmGeometry) -> list[tuple
             return []
         outer = math.sqrt(limit * limit - horizontal_sq)
         inner = math.sqrt(max(MIN_DISTANCE_M**2 - horizontal_sq, 0.0))
-        point_allows = [(-z - outer, -z - inner), (-z + inner, -z + outer)] if inner > 0 else [(-z - outer, -z + outer)]
+        point_allows = (
+            [(-z - outer, -z - inner), (-z + inner, -z + outer)] if inner > 0 else [(-z - outer, -z + outer)]
+        )
         allowed = [
-            (max(lo, plo), min(hi, phi)) for lo, hi in allowed for plo, phi in point_allows if max(lo, plo) <= min(hi, phi)
+            (max(lo, plo), min(hi, phi))
+            for lo, hi in allowed
+            for plo, phi in point_allows
+            if max(lo, plo) <= min(hi, phi)
         ]
     return sorted(allowed)
 
@@ -125,7 +130,9 @@ def reachable_desk_heights(layout: TargetLayout, arm: ArmGeometry) -> list[tuple
 def describe_heights(intervals: list[tuple[float, float]]) -> str:
     """``0.571 m to 1.067 m, or 1.333 m to 1.500 m``: rounded inward to the millimetre, so every height the
     text names is one the task accepts."""
-    shown = [(math.ceil(lo * 1000 - 1e-9) / 1000, math.floor(hi * 1000 + 1e-9) / 1000) for lo, hi in intervals]
+    shown = [
+        (math.ceil(lo * 1000 - 1e-9) / 1000, math.floor(hi * 1000 + 1e-9) / 1000) for lo, hi in intervals
+    ]
     shown = [(lo, hi) for lo, hi in shown if lo <= hi]
     if not shown:
         return "none"

@@ -64,7 +64,9 @@ class TwinTaskSource(BaseModel):
     )
     target_sd_fraction_of_arm: Vector3 = Field(description="within-subject spread of the target point")
     movement_time_s: float = Field(gt=0, description="onset to offset (3 % of peak fingertip speed), seconds")
-    movement_time_cv: float = Field(ge=0, description="within-subject coefficient of variation of movement time")
+    movement_time_cv: float = Field(
+        ge=0, description="within-subject coefficient of variation of movement time"
+    )
     peak_speed_fraction_of_arm_per_s: float = Field(gt=0, description="peak fingertip speed / arm length")
     time_to_peak_fraction: float = Field(ge=0, le=1, description="onset to peak speed / movement time")
     path_shape: tuple[Vector3, ...] = Field(
@@ -89,7 +91,9 @@ class TwinSources(BaseModel):
         description="seed of the inverse kinematics that puts the fingertip on the start (simulator convention): "
         "median over start_posture_donors of each one's mean first sample of its reaching trials"
     )
-    start_posture_donors: tuple[str, ...] = Field(description="the subjects of the real angle dataset used for it")
+    start_posture_donors: tuple[str, ...] = Field(
+        description="the subjects of the real angle dataset used for it"
+    )
     real_dataset: str = Field(description="the real angle dataset the start posture came from (id@version)")
     point_path: Literal["minimum_jerk", "measured_profile", "measured_path"] = Field(
         description="how the moving point goes out: a straight minimum-jerk line; a straight line at the measured "
@@ -102,10 +106,18 @@ class TwinVariability(BaseModel):
 
     model_config = ConfigDict(extra="forbid", frozen=True, allow_inf_nan=False)
 
-    motor_noise: float = Field(ge=0, description="signal-dependent motor noise: sd of each action = this x |action|")
-    start_jitter: float = Field(ge=0, description="start point drawn with this x the donors' within-subject sd")
-    target_jitter: float = Field(ge=0, description="target point drawn with this x the donors' within-subject sd")
-    timing_jitter: float = Field(ge=0, description="movement time drawn with this x the donors' within-subject cv")
+    motor_noise: float = Field(
+        ge=0, description="signal-dependent motor noise: sd of each action = this x |action|"
+    )
+    start_jitter: float = Field(
+        ge=0, description="start point drawn with this x the donors' within-subject sd"
+    )
+    target_jitter: float = Field(
+        ge=0, description="target point drawn with this x the donors' within-subject sd"
+    )
+    timing_jitter: float = Field(
+        ge=0, description="movement time drawn with this x the donors' within-subject cv"
+    )
     path_jitter: float = Field(
         ge=0,
         description="each repetition's path shape: the nominal one plus this x one donor trial's deviation from its "
@@ -122,7 +134,9 @@ class TwinTracking(BaseModel):
 
     mean_error_cm: float = Field(ge=0, description="mean fingertip-to-point distance over every frame")
     p95_error_cm: float = Field(ge=0, description="95th percentile of that distance")
-    final_error_cm: float = Field(ge=0, description="mean over the repetitions of the distance at the last frame")
+    final_error_cm: float = Field(
+        ge=0, description="mean over the repetitions of the distance at the last frame"
+    )
     worst_repetition_mean_error_cm: float = Field(ge=0, description="the worst repetition's mean distance")
     mean_palm_err_deg: float = Field(ge=0, description="mean angle of the palm normal from straight down")
     outside_training_distribution: list[str] = Field(
@@ -142,16 +156,21 @@ class TwinVariation(BaseModel):
     desk_height_m: float = Field(gt=0, description="the table's height above the floor (m)")
     layout: TargetLayout
     arm: ArmGeometry
-    timings: dict[str, Timing] = Field(default_factory=dict, description="per task: the moving point's timing")
+    timings: dict[str, Timing] = Field(
+        default_factory=dict, description="per task: the moving point's timing"
+    )
     geometry: dict[str, Any] = Field(
-        default_factory=dict, description="the twin's start, targets, table below the shoulder, reach (m) and how far each target "
-        "was pulled in (1.0.0 twins: the protocol targets they came from)"
+        default_factory=dict,
+        description="the twin's start, targets, table below the shoulder, reach (m) and how far each target "
+        "was pulled in (1.0.0 twins: the protocol targets they came from)",
     )
     final_tracking_error_cm: dict[str, float] = Field(
-        default_factory=dict, description="per task: mean fingertip-to-target distance at the end of the reach"
+        default_factory=dict,
+        description="per task: mean fingertip-to-target distance at the end of the reach",
     )
     sources: TwinSources | None = Field(
-        default=None, description="what the twin takes from which subjects (None: a 1.0.0 twin, see its geometry)"
+        default=None,
+        description="what the twin takes from which subjects (None: a 1.0.0 twin, see its geometry)",
     )
     variability: TwinVariability | None = Field(default=None, description="how its repetitions differ")
     tracking: dict[str, TwinTracking] = Field(

@@ -18,7 +18,7 @@ def _python_blocks() -> list[str]:
 
 def test_readme_python_blocks_run():
     for block in _python_blocks():
-        exec(compile(block, str(README), "exec"), {})  # noqa: S102 (the point is to run the docs)
+        exec(compile(block, str(README), "exec"), {})
 
 
 def test_after_the_quickstart_the_load_example_prints_no_warning(tmp_path, monkeypatch):
@@ -29,4 +29,4 @@ def test_after_the_quickstart_the_load_example_prints_no_warning(tmp_path, monke
     with warnings.catch_warnings():
         warnings.simplefilter("error")
         for block in _python_blocks():
-            exec(compile(block, str(README), "exec"), {})  # noqa: S102
+            exec(compile(block, str(README), "exec"), {})

@@ -43,7 +43,11 @@ VELOCITY_GAIN = 0.1
 
 
 def reward_terms(
-    pos_err_m: float, action: np.ndarray, palm_err_rad: float, previous_action: np.ndarray, weights: RewardWeights
+    pos_err_m: float,
+    action: np.ndarray,
+    palm_err_rad: float,
+    previous_action: np.ndarray,
+    weights: RewardWeights,
 ) -> dict[str, float]:
     """The reward's terms; reward = sum of the ``reward_*`` entries (each <= 0)."""
     action_sq = float(np.dot(action, action))
@@ -154,7 +158,9 @@ class ReachingEnv(gym.Env):
         self.initial_noise_rad = float(initial_noise_rad)
         # a posture to start the reset's inverse kinematics from: the arm is redundant, and a human-like seed
         # (e.g. the UE_ADL protocol's start posture) keeps the solution human-like
-        self.start_posture_rad = None if start_posture_deg is None else np.radians(np.asarray(start_posture_deg))
+        self.start_posture_rad = (
+            None if start_posture_deg is None else np.radians(np.asarray(start_posture_deg))
+        )
         self.out_path_shape = None if out_path_shape is None else check_shape(out_path_shape)
         if not (math.isfinite(motor_noise) and motor_noise >= 0):
             raise ValueError(f"motor_noise must be a finite number >= 0, got {motor_noise}")
@@ -193,7 +199,13 @@ class ReachingEnv(gym.Env):
     def _sample_episode(self) -> tuple[ArmGeometry, TargetLayout, float, Timing, list[int] | None]:
         """Arm, layout, desk height, timing and target order of the next episode."""
         if self.variation is None:
-            return self.base_arm, self.base_layout, self.base_desk_height_m, self.base_timing, self.target_order
+            return (
+                self.base_arm,
+                self.base_layout,
+                self.base_desk_height_m,
+                self.base_timing,
+                self.target_order,
+            )
         v, rng = self.variation, self.np_random
         for _ in range(50):
             scale = round(float(rng.uniform(*v.arm_scale)) / 0.02) * 0.02  # quantised: few distinct models
@@ -207,7 +219,10 @@ class ReachingEnv(gym.Env):
             height = float(rng.uniform(*v.desk_height_m))
             time_scale = float(rng.uniform(*v.movement_time_scale))
             timing = self.base_timing.model_copy(
-                update={"out_s": self.base_timing.out_s * time_scale, "back_s": self.base_timing.back_s * time_scale}
+                update={
+                    "out_s": self.base_timing.out_s * time_scale,
+                    "back_s": self.base_timing.back_s * time_scale,
+                }
             )
             kind = rng.uniform()
             if kind < v.base_layout_probability:
@@ -239,7 +254,9 @@ class ReachingEnv(gym.Env):
         targets = []
         for target_id in range(1, 4):
             # from the right to across the body
-            angle = rng.uniform(math.radians(FREE_POINTS_AZIMUTH_DEG[0]), math.radians(FREE_POINTS_AZIMUTH_DEG[1]))
+            angle = rng.uniform(
+                math.radians(FREE_POINTS_AZIMUTH_DEG[0]), math.radians(FREE_POINTS_AZIMUTH_DEG[1])
+            )
             distance = rng.uniform(*FREE_POINTS_REACH_FRACTION) * reach
             targets.append(
                 Target(
@@ -252,7 +269,10 @@ class ReachingEnv(gym.Env):
                 )
             )
         return TargetLayout(
-            name="random-points", centre_forward_m=centre_forward, centre_left_m=centre_left, targets=tuple(targets)
+            name="random-points",
+            centre_forward_m=centre_forward,
+            centre_left_m=centre_left,
+            targets=tuple(targets),
         )
 
     def _initial_posture(self, start: np.ndarray) -> np.ndarray:
@@ -273,7 +293,9 @@ class ReachingEnv(gym.Env):
         self._load_arm(arm)
         self.schedule = build_schedule(self.layout, self.desk_height_m, arm, self.timing, order, dt=self.dt)
         if self.out_path_shape is not None:
-            self.schedule = with_out_path(self.schedule, self.out_path_shape, self.layout, self.desk_height_m, arm)
+            self.schedule = with_out_path(
+                self.schedule, self.out_path_shape, self.layout, self.desk_height_m, arm
+            )
         self.step_index = 0
         q = self._initial_posture(self.schedule.point_pos_m[0]).copy()
         if self.initial_noise_rad > 0:

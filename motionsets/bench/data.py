@@ -34,8 +34,17 @@ from motionsets.store import list_datasets, read_manifest, resolve
 from motionsets.store.errors import MotionsetsError
 from schemas import SEMVER_PATTERN, DatasetManifest, DatasetRef
 
-__all__ = ["HAND_PER_HEIGHT", "IN_MEMORY_VERSION", "REAL_ID", "BenchDataError", "DataVersions", "data_versions",
-           "load_bench_data", "manifests_of", "variation_of"]
+__all__ = [
+    "HAND_PER_HEIGHT",
+    "IN_MEMORY_VERSION",
+    "REAL_ID",
+    "BenchDataError",
+    "DataVersions",
+    "data_versions",
+    "load_bench_data",
+    "manifests_of",
+    "variation_of",
+]
 
 #: The version of real data imported in memory (not a published dataset): its input checksum identifies it.
 IN_MEMORY_VERSION = "0.0.0"
@@ -52,11 +61,19 @@ class DataVersions(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    real: str | None = Field(default=None, pattern=SEMVER_PATTERN, description=(
-        f"version of the store's {REAL_ID} ({IN_MEMORY_VERSION}: imported in memory from the UE_ADL folder, "
-        "as --real-dir does)"))
-    twins: str | None = Field(default=None, pattern=SEMVER_PATTERN,
-                              description="version of every synthetic twin reaching-ue-adl-<subject>")
+    real: str | None = Field(
+        default=None,
+        pattern=SEMVER_PATTERN,
+        description=(
+            f"version of the store's {REAL_ID} ({IN_MEMORY_VERSION}: imported in memory from the UE_ADL folder, "
+            "as --real-dir does)"
+        ),
+    )
+    twins: str | None = Field(
+        default=None,
+        pattern=SEMVER_PATTERN,
+        description="version of every synthetic twin reaching-ue-adl-<subject>",
+    )
     circle8: str | None = Field(default=None, pattern=SEMVER_PATTERN, description=f"version of {CIRCLE8_ID}")
 
 
@@ -70,24 +87,40 @@ def _in_sim_convention(ep: Episode, convention: str) -> Episode:
 
 
 def _select_real(eps: Sequence[Episode], convention: str) -> list[Episode]:
-    return [_in_sim_convention(e, convention) for e in eps
-            if e.meta.side == "right" and e.meta.task in REAL_TASKS]
+    return [
+        _in_sim_convention(e, convention) for e in eps if e.meta.side == "right" and e.meta.task in REAL_TASKS
+    ]
 
 
 def _real_from_dir(real_dir: str | Path | None, notes: list[str]):
     res = import_ue_adl(real_dir)  # RealDataNotFoundError (a MotionsetsError) says where to get the database
     real = _select_real(res.episodes, UE_ADL_CONVENTION)
     if not real:
-        found = "; ".join(str(p) for p in res.problems[:3]) or f"{res.files_seen} CSV file(s), none of them usable"
-        raise BenchDataError(f"no right-arm {' or '.join(REAL_TASKS)} trial could be read from {res.real_dir}: "
-                             f"{found}. Point --real-dir (or $MOTIONSETS_UE_ADL_DIR) at the UE_ADLdatabase folder "
-                             "holding ADLinfo.xlsx and the subject folders.")
-    segs = {s: Segments(i.upper_arm_m("right"), i.forearm_m("right"), i.hand_m) for s, i in res.subjects.items()}
+        found = (
+            "; ".join(str(p) for p in res.problems[:3])
+            or f"{res.files_seen} CSV file(s), none of them usable"
+        )
+        raise BenchDataError(
+            f"no right-arm {' or '.join(REAL_TASKS)} trial could be read from {res.real_dir}: "
+            f"{found}. Point --real-dir (or $MOTIONSETS_UE_ADL_DIR) at the UE_ADLdatabase folder "
+            "holding ADLinfo.xlsx and the subject folders."
+        )
+    segs = {
+        s: Segments(i.upper_arm_m("right"), i.forearm_m("right"), i.hand_m) for s, i in res.subjects.items()
+    }
     if res.problems:
-        notes.append(f"{len(res.problems)} UE_ADL input problem(s) left files out: "
-                     + "; ".join(str(p) for p in res.problems[:3]))
+        notes.append(
+            f"{len(res.problems)} UE_ADL input problem(s) left files out: "
+            + "; ".join(str(p) for p in res.problems[:3])
+        )
     notes.append(f"real data imported in memory from {res.real_dir} (sha256 {res.input_sha256[:12]})")
-    return real, DatasetRef(dataset_id=REAL_ID, version=IN_MEMORY_VERSION), segs, res.input_sha256, res.real_dir
+    return (
+        real,
+        DatasetRef(dataset_id=REAL_ID, version=IN_MEMORY_VERSION),
+        segs,
+        res.input_sha256,
+        res.real_dir,
+    )
 
 
 def variation_of(manifest: DatasetManifest) -> dict[str, Any]:
@@ -106,8 +139,11 @@ def _checksum(ds) -> str:
 def _real_from_store(ds):
     segs = {}
     for s, info in (variation_of(ds.manifest).get("subjects") or {}).items():
-        segs[s] = Segments(float(info["right_upper_arm_m"]), float(info["right_forearm_m"]),
-                           HAND_PER_HEIGHT * float(info["height_m"]))
+        segs[s] = Segments(
+            float(info["right_upper_arm_m"]),
+            float(info["right_forearm_m"]),
+            HAND_PER_HEIGHT * float(info["height_m"]),
+        )
     ref = DatasetRef(dataset_id=ds.dataset_id, version=ds.version)
     return _select_real(list(ds), ds.manifest.angle_convention), ref, segs, _checksum(ds)
 
@@ -126,8 +162,10 @@ def _pick(dataset_id: str, present: list[str], pinned: str | None, how_to_make: 
     if pinned is None:
         return present[-1] if present else None
     if present and pinned not in present:
-        raise BenchDataError(f"{dataset_id}@{pinned} is pinned but the store has {dataset_id} only at "
-                             f"{', '.join(present)}: pin one of those, or {how_to_make} at {pinned}")
+        raise BenchDataError(
+            f"{dataset_id}@{pinned} is pinned but the store has {dataset_id} only at "
+            f"{', '.join(present)}: pin one of those, or {how_to_make} at {pinned}"
+        )
     return pinned if present else None
 
 
@@ -142,18 +180,26 @@ def _twins_version(subjects: Sequence[str], present: dict[str, list[str]], pinne
         if present.get(twin_id(s)):
             newest[present[twin_id(s)][-1]].append(s)
     if len(newest) > 1:
-        listed = "; ".join(f"{v}: {', '.join(ss)}" for v, ss in sorted(newest.items(), key=lambda x: parse_version(
-            x[0])))
-        raise BenchDataError(f"the synthetic twins are of several versions (newest of each: {listed}); the "
-                             "benchmark does not mix them: pin one with --twins-version, or remake the others at "
-                             "one version")
+        listed = "; ".join(
+            f"{v}: {', '.join(ss)}" for v, ss in sorted(newest.items(), key=lambda x: parse_version(x[0]))
+        )
+        raise BenchDataError(
+            f"the synthetic twins are of several versions (newest of each: {listed}); the "
+            "benchmark does not mix them: pin one with --twins-version, or remake the others at "
+            "one version"
+        )
     return next(iter(newest), None)
 
 
 def _load(dataset_id: str, version: str):
     ds = motionsets.load(dataset_id, version=version)
     eps = [_in_sim_convention(e, ds.manifest.angle_convention) for e in ds]
-    return DatasetRef(dataset_id=ds.dataset_id, version=ds.version), eps, _checksum(ds), variation_of(ds.manifest)
+    return (
+        DatasetRef(dataset_id=ds.dataset_id, version=ds.version),
+        eps,
+        _checksum(ds),
+        variation_of(ds.manifest),
+    )
 
 
 def _arm_segments(variation: dict) -> Segments | None:
@@ -167,8 +213,10 @@ def _arm_segments(variation: dict) -> Segments | None:
 def _real(real_dir: str | Path | None, pinned: str | None, notes: list[str]):
     if real_dir is not None:
         if pinned not in (None, IN_MEMORY_VERSION):
-            raise BenchDataError(f"--real-dir imports the real data in memory ({REAL_ID}@{IN_MEMORY_VERSION}); "
-                                 f"{REAL_ID}@{pinned} names the store's: give one or the other")
+            raise BenchDataError(
+                f"--real-dir imports the real data in memory ({REAL_ID}@{IN_MEMORY_VERSION}); "
+                f"{REAL_ID}@{pinned} names the store's: give one or the other"
+            )
         return _real_from_dir(real_dir, notes)
     if pinned != IN_MEMORY_VERSION:
         publish = "publish it (python -m motionsets.real.ue_adl --real-dir DIR)"
@@ -178,13 +226,16 @@ def _real(real_dir: str | Path | None, pinned: str | None, notes: list[str]):
             notes.append(f"real data: {ref} from the store")
             return real, ref, segs, sha, None
         if pinned is not None:
-            raise BenchDataError(f"{REAL_ID}@{pinned} is pinned but the store has no {REAL_ID}: {publish}, or "
-                                 "give --real-dir to import the database in memory")
+            raise BenchDataError(
+                f"{REAL_ID}@{pinned} is pinned but the store has no {REAL_ID}: {publish}, or "
+                "give --real-dir to import the database in memory"
+            )
     return _real_from_dir(None, notes)
 
 
-def load_bench_data(real_dir: str | Path | None = None, versions: DataVersions | None = None,
-                    synthetic: bool = True) -> BenchData:
+def load_bench_data(
+    real_dir: str | Path | None = None, versions: DataVersions | None = None, synthetic: bool = True
+) -> BenchData:
     """Real and synthetic episodes for the scenarios (see :mod:`motionsets.bench.scenarios`).
 
     ``versions`` pins dataset versions (default: the newest present); ``synthetic`` False reads the real data
@@ -198,10 +249,19 @@ def load_bench_data(real_dir: str | Path | None = None, versions: DataVersions |
     real, ref, segs, sha, folder = _real(real_dir, versions.real, notes)
     # the generator reads the store's ue-adl itself when there is one, else the folder the data came from
     command = "python -m generators.twins" + (f" --real-dir {shlex.quote(str(folder))}" if folder else "")
-    data = BenchData(real=real, real_ref=ref, segments=segs, checksums={str(ref): sha}, notes=notes,
-                     twins_command=command,
-                     sign_corrected={e.meta.subject: str(e.meta.extra["sign_corrected"]) for e in real
-                                     if "sign_corrected" in e.meta.extra})
+    data = BenchData(
+        real=real,
+        real_ref=ref,
+        segments=segs,
+        checksums={str(ref): sha},
+        notes=notes,
+        twins_command=command,
+        sign_corrected={
+            e.meta.subject: str(e.meta.extra["sign_corrected"])
+            for e in real
+            if "sign_corrected" in e.meta.extra
+        },
+    )
     if not synthetic:
         return data
     present = _present_versions()
@@ -212,8 +272,12 @@ def load_bench_data(real_dir: str | Path | None = None, versions: DataVersions |
         tref, eps, tsha, _ = _load(twin_id(s), data.twins_version)
         data.twins[s] = (tref, eps)
         data.checksums[str(tref)] = tsha
-    circle8 = _pick(CIRCLE8_ID, present.get(CIRCLE8_ID, []), versions.circle8,
-                    "build it (python -m generators.reaching --height 0.90)")
+    circle8 = _pick(
+        CIRCLE8_ID,
+        present.get(CIRCLE8_ID, []),
+        versions.circle8,
+        "build it (python -m generators.reaching --height 0.90)",
+    )
     if circle8 is not None:
         cref, eps, csha, variation = _load(CIRCLE8_ID, circle8)
         data.circle8 = (cref, eps)
@@ -226,8 +290,11 @@ def load_bench_data(real_dir: str | Path | None = None, versions: DataVersions |
 
 def data_versions(data: BenchData) -> DataVersions:
     """The versions ``data`` was read at (twins: the pinned or newest version, None when there is none)."""
-    return DataVersions(real=data.real_ref.version, twins=data.twins_version,
-                        circle8=data.circle8[0].version if data.circle8 else None)
+    return DataVersions(
+        real=data.real_ref.version,
+        twins=data.twins_version,
+        circle8=data.circle8[0].version if data.circle8 else None,
+    )
 
 
 def manifests_of(refs: Sequence[DatasetRef]) -> dict[str, DatasetManifest]:

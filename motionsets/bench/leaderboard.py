@@ -60,15 +60,29 @@ RESULT_TEMPLATE = "{scenario}__{model}__{reference}.json"
 
 #: Model settings of the full leaderboard (sized for the 30-minute budget on 2 cores).
 FULL_SETTINGS: dict[str, dict[str, Any]] = {
-    "cnn_lstm": {"epochs": 20, "patience": 4, "batch_size": 32, "lr": 3e-3, "max_train_windows": 320,
-                 "predict_hop": 10},
+    "cnn_lstm": {
+        "epochs": 20,
+        "patience": 4,
+        "batch_size": 32,
+        "lr": 3e-3,
+        "max_train_windows": 320,
+        "predict_hop": 10,
+    },
     "mlp": {"epochs": 40, "patience": 5, "batch_size": 512},
     "rbf": {"kmeans_iters": 10},
 }
 #: Model settings of ``--quick`` (minutes, for CI): a small CNN-LSTM.
 QUICK_SETTINGS: dict[str, dict[str, Any]] = {
-    "cnn_lstm": {"hidden": 32, "conv_channels": 16, "epochs": 4, "patience": 2, "batch_size": 32, "lr": 3e-3,
-                 "max_train_windows": 200, "predict_hop": 10},
+    "cnn_lstm": {
+        "hidden": 32,
+        "conv_channels": 16,
+        "epochs": 4,
+        "patience": 2,
+        "batch_size": 32,
+        "lr": 3e-3,
+        "max_train_windows": 200,
+        "predict_hop": 10,
+    },
     "mlp": {"hidden": 32, "epochs": 20, "patience": 5},
     "rbf": {"n_centres": 16, "kmeans_iters": 5},
 }
@@ -79,29 +93,44 @@ class LeaderboardConfig(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    real_dir: str | None = Field(default=None, description="UE_ADLdatabase folder (default: the store's ue-adl, "
-                                 "else $MOTIONSETS_UE_ADL_DIR)")
+    real_dir: str | None = Field(
+        default=None,
+        description="UE_ADLdatabase folder (default: the store's ue-adl, else $MOTIONSETS_UE_ADL_DIR)",
+    )
     out: str = Field(default="leaderboard", description="output folder (results/, figures/, README.md)")
-    quick: bool = Field(default=False, description="small version for CI: 1 seed, folds for 3 subjects, small "
-                        "models; a scenario whose synthetic data are missing is skipped instead of stopping the run")
+    quick: bool = Field(
+        default=False,
+        description="small version for CI: 1 seed, folds for 3 subjects, small "
+        "models; a scenario whose synthetic data are missing is skipped instead of stopping the run",
+    )
     scenarios: list[str] = Field(default_factory=lambda: list(SCENARIOS), description="scenarios to run")
-    models: list[str] = Field(default_factory=lambda: ["mean_posture", "ridge", "mlp", "rbf", "cnn_lstm",
-                                                        "ensemble"],
-                              description="registered models to run")
+    models: list[str] = Field(
+        default_factory=lambda: ["mean_posture", "ridge", "mlp", "rbf", "cnn_lstm", "ensemble"],
+        description="registered models to run",
+    )
     references: list[str] = Field(default_factory=lambda: list(REFERENCES), description="angle references")
     seeds: list[int] = Field(default_factory=lambda: [0, 1, 2], description="seeds (3 for the leaderboard)")
-    subjects: list[str] | None = Field(default=None, description="subjects to make folds for (default all; "
-                                       "--quick: the first 3); training always uses every other subject")
+    subjects: list[str] | None = Field(
+        default=None,
+        description="subjects to make folds for (default all; "
+        "--quick: the first 3); training always uses every other subject",
+    )
     window: int = Field(default=50, ge=1, description="window length in samples (100 Hz)")
     threads: int = Field(default=1, ge=1, description="torch threads per worker")
-    workers: int = Field(default_factory=lambda: min(2, os.cpu_count() or 1), ge=1,
-                         description="processes that fit folds and seeds in parallel (default: 2, or 1 on a "
-                         "1-core machine)")
+    workers: int = Field(
+        default_factory=lambda: min(2, os.cpu_count() or 1),
+        ge=1,
+        description="processes that fit folds and seeds in parallel (default: 2, or 1 on a 1-core machine)",
+    )
     force: bool = Field(default=False, description="recompute results even when their inputs did not change")
-    render_only: bool = Field(default=False, description="train nothing: render README.md and the figures from "
-                              "the records already in results/")
-    versions: DataVersions = Field(default_factory=DataVersions, description="dataset versions to read (default: "
-                                   "the newest present, resolved once at the start)")
+    render_only: bool = Field(
+        default=False,
+        description="train nothing: render README.md and the figures from the records already in results/",
+    )
+    versions: DataVersions = Field(
+        default_factory=DataVersions,
+        description="dataset versions to read (default: the newest present, resolved once at the start)",
+    )
 
     @field_validator("scenarios")
     @classmethod
@@ -144,8 +173,11 @@ class LeaderboardConfig(BaseModel):
             base = {**base, "threads": self.threads}
         if model == "ensemble":
             members = base.get("members", MODELS["ensemble"].defaults["members"])
-            base = {**base, "members": list(members),
-                    "member_settings": {m: self.settings(m) for m in members}}
+            base = {
+                **base,
+                "members": list(members),
+                "member_settings": {m: self.settings(m) for m in members},
+            }
         return dict(base)
 
 
@@ -208,9 +240,14 @@ def _versions_of(results: dict[str, BenchmarkResult]) -> dict[str, str]:
             seen.setdefault(family, {}).setdefault(ref.version, name)
     mixed = {d: v for d, v in seen.items() if len(v) > 1}
     if mixed:
-        raise BenchDataError("results/ holds records made with several versions of a dataset: " + "; ".join(
-            f"{d} at {', '.join(f'{ver} ({rec})' for ver, rec in v.items())}" for d, v in sorted(mixed.items()))
-            + ". Re-run those records (--force), or move the stale ones away.")
+        raise BenchDataError(
+            "results/ holds records made with several versions of a dataset: "
+            + "; ".join(
+                f"{d} at {', '.join(f'{ver} ({rec})' for ver, rec in v.items())}"
+                for d, v in sorted(mixed.items())
+            )
+            + ". Re-run those records (--force), or move the stale ones away."
+        )
     return {d: next(iter(v)) for d, v in seen.items()}
 
 
@@ -226,11 +263,15 @@ def _render_only(cfg: LeaderboardConfig, log) -> dict[str, Any]:
             results[path.stem] = rec
     versions = _versions_of(results)
     data = load_bench_data(cfg.real_dir, DataVersions(real=versions.get(REAL_ID)), synthetic=False)
-    recorded = {rec.config.get("data_checksums", {}).get(str(data.real_ref)) for rec in results.values()} - {None}
+    recorded = {rec.config.get("data_checksums", {}).get(str(data.real_ref)) for rec in results.values()} - {
+        None
+    }
     if recorded and recorded != {data.checksums[str(data.real_ref)]}:
-        data.notes.append(f"the real data read now (sha256 {data.checksums[str(data.real_ref)][:12]}) differ from "
-                          f"those the records were made with ({', '.join(sorted(c[:12] for c in recorded))}): the "
-                          "trial counts above are of the data read now")
+        data.notes.append(
+            f"the real data read now (sha256 {data.checksums[str(data.real_ref)][:12]}) differ from "
+            f"those the records were made with ({', '.join(sorted(c[:12] for c in recorded))}): the "
+            "trial counts above are of the data read now"
+        )
     render(out, results, {}, {}, data, cfg)
     log(f"leaderboard: rendered {len(results)} record(s) -> {out / LEADERBOARD_FILE}")
     return {"results": results, "skipped": {}, "failed": {}, "elapsed_s": 0.0}
@@ -241,8 +282,10 @@ def _plan(cfg: LeaderboardConfig, data, log) -> tuple[dict[str, list], dict[str,
     full run (:class:`BenchDataError`, naming what to run); ``--quick`` skips those scenarios."""
     absent = [s for s in cfg.subjects if s not in data.subjects]
     if absent:
-        raise ScenarioError(f"subject(s) {', '.join(absent)} absent from {data.real_ref} "
-                            f"(it has {', '.join(data.subjects) or 'no subjects'})")
+        raise ScenarioError(
+            f"subject(s) {', '.join(absent)} absent from {data.real_ref} "
+            f"(it has {', '.join(data.subjects) or 'no subjects'})"
+        )
     plans, skipped, failed = {}, {}, {}
     for scenario in cfg.scenarios:
         try:
@@ -253,8 +296,11 @@ def _plan(cfg: LeaderboardConfig, data, log) -> tuple[dict[str, list], dict[str,
             failed[scenario] = str(err)
             log(f"FAIL {scenario}: {err}")
     if skipped and not cfg.quick:
-        raise BenchDataError("missing data (the benchmark makes none): " + " | ".join(skipped.values())
-                             + ". Or leave those scenarios out (--scenarios), or run --quick, which skips them.")
+        raise BenchDataError(
+            "missing data (the benchmark makes none): "
+            + " | ".join(skipped.values())
+            + ". Or leave those scenarios out (--scenarios), or run --quick, which skips them."
+        )
     for why in skipped.values():
         log(f"skip {why}")  # the message starts with the scenario's name
     return plans, skipped, failed
@@ -271,7 +317,9 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
         return _render_only(cfg, log)
     out = Path(cfg.out)
     t_start = time.perf_counter()
-    data = load_bench_data(cfg.real_dir, cfg.versions, synthetic=bool(set(cfg.scenarios) & set(SYNTHETIC_SCENARIOS)))
+    data = load_bench_data(
+        cfg.real_dir, cfg.versions, synthetic=bool(set(cfg.scenarios) & set(SYNTHETIC_SCENARIOS))
+    )
     cfg = cfg.with_data(data)
     log(json.dumps({"config": cfg.model_dump(mode="json")}))
     log("data: " + ", ".join(sorted(data.checksums)))
@@ -289,9 +337,16 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
             fws = None
             for model in cfg.models:
                 name = f"{scenario}__{model}__{reference}"
-                job_cfg = {"scenario": scenario, "model": model, "reference": reference, "seeds": cfg.seeds,
-                           "window": cfg.window, "settings": cfg.settings(model),
-                           "folds": [f.key for f in fs], "quick": cfg.quick}
+                job_cfg = {
+                    "scenario": scenario,
+                    "model": model,
+                    "reference": reference,
+                    "seeds": cfg.seeds,
+                    "window": cfg.window,
+                    "settings": cfg.settings(model),
+                    "folds": [f.key for f in fs],
+                    "quick": cfg.quick,
+                }
                 src = _plugin_source_sha256(model)
                 if src:  # a model registered outside the benchmark's own code: its source is an input too
                     job_cfg["model_source_sha256"] = src
@@ -310,13 +365,27 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
                     if fws is None:
                         fws = [fold_windows(f, cfg.window, reference) for f in fs]
                     log(f"run {name}: {len(fws)} fold(s) x {len(cfg.seeds)} seed(s)")
-                    job = run_job(scenario, model, reference, fws, cfg.seeds, cfg.settings(model), data,
-                                  {**job_cfg, "input_hash": digest, "data_checksums": checks,
-                                   "sign_corrected": data.sign_corrected}, log=log,
-                                  workers=cfg.workers,
-                                  memo=memo if model in members or MODELS[model].member_specs(cfg.settings(model))
-                                  else None)
-                except Exception as err:  # noqa: BLE001 - one failing job (a plugin's bug too) must not lose others
+                    job = run_job(
+                        scenario,
+                        model,
+                        reference,
+                        fws,
+                        cfg.seeds,
+                        cfg.settings(model),
+                        data,
+                        {
+                            **job_cfg,
+                            "input_hash": digest,
+                            "data_checksums": checks,
+                            "sign_corrected": data.sign_corrected,
+                        },
+                        log=log,
+                        workers=cfg.workers,
+                        memo=memo
+                        if model in members or MODELS[model].member_specs(cfg.settings(model))
+                        else None,
+                    )
+                except Exception as err:
                     failed[name] = _failure(err)
                     log(f"FAIL {name}: {failed[name]}")
                     if os.environ.get("MOTIONSETS_DEBUG"):
@@ -328,18 +397,24 @@ def run(config: LeaderboardConfig, log=print) -> dict[str, Any]:
     elapsed = time.perf_counter() - t_start
     summary = {"results": results, "skipped": skipped, "failed": failed, "elapsed_s": elapsed}
     render(out, results, skipped, failed, data, cfg)
-    log(f"leaderboard: {len(results)} result(s), {len(skipped)} skipped, {len(failed)} failed, "
-        f"{elapsed:.0f} s -> {out / LEADERBOARD_FILE}")
+    log(
+        f"leaderboard: {len(results)} result(s), {len(skipped)} skipped, {len(failed)} failed, "
+        f"{elapsed:.0f} s -> {out / LEADERBOARD_FILE}"
+    )
     return summary
 
 
 def _one_line(err: pydantic.ValidationError) -> str:
-    return "; ".join(f"{'.'.join(map(str, e['loc'])) or 'config'}: {e['msg'].removeprefix('Value error, ')}"
-                     for e in err.errors(include_url=False))
+    return "; ".join(
+        f"{'.'.join(map(str, e['loc'])) or 'config'}: {e['msg'].removeprefix('Value error, ')}"
+        for e in err.errors(include_url=False)
+    )
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    p = argparse.ArgumentParser(prog="python -m motionsets.bench.leaderboard", description=__doc__.split("\n\n")[0])
+    p = argparse.ArgumentParser(
+        prog="python -m motionsets.bench.leaderboard", description=__doc__.split("\n\n")[0]
+    )
     f = LeaderboardConfig.model_fields
     v = DataVersions.model_fields
     p.add_argument("--real-dir", default=None, help=f["real_dir"].description)
@@ -357,7 +432,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     for key in v:
         p.add_argument(f"--{key}-version", dest=f"version_{key}", metavar="VERSION", help=v[key].description)
     args = {k: a for k, a in vars(p.parse_args(argv)).items() if a is not None}
-    args["versions"] = {k.removeprefix("version_"): args.pop(k) for k in list(args) if k.startswith("version_")}
+    args["versions"] = {
+        k.removeprefix("version_"): args.pop(k) for k in list(args) if k.startswith("version_")
+    }
     try:
         config = LeaderboardConfig(**args)
     except pydantic.ValidationError as err:

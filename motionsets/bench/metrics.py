@@ -74,8 +74,9 @@ def pearson_r(y_true, y_pred) -> np.ndarray:
     return np.asarray(correlation.pearson_r(t, p, axis=0))
 
 
-def fingertip_position_m(shoulder_deg, elbow_flexion_deg, upper_arm_m: float, forearm_m: float,
-                         hand_m: float) -> np.ndarray:
+def fingertip_position_m(
+    shoulder_deg, elbow_flexion_deg, upper_arm_m: float, forearm_m: float, hand_m: float
+) -> np.ndarray:
     """Fingertip position (T, 3) in metres from the shoulder joint centre (:func:`motionsets.conventions.
     fingertip_position` with forearm pronation and the wrist at 0: they do not move the fingertip then).
 
@@ -89,13 +90,24 @@ def fingertip_position_m(shoulder_deg, elbow_flexion_deg, upper_arm_m: float, fo
     bad = [f"{k}={v}" for k, v in lengths.items() if not (np.isfinite(v) and v >= 0)]
     if bad:
         raise MetricInputError(f"segment lengths must be finite and >= 0: {', '.join(bad)}")
-    angles = {"shoulder_flexion_deg": sh[:, 0], "shoulder_abduction_deg": sh[:, 1],
-              "shoulder_rotation_deg": sh[:, 2], "elbow_flexion_deg": el, "forearm_pronation_deg": np.zeros_like(el)}
+    angles = {
+        "shoulder_flexion_deg": sh[:, 0],
+        "shoulder_abduction_deg": sh[:, 1],
+        "shoulder_rotation_deg": sh[:, 2],
+        "elbow_flexion_deg": el,
+        "forearm_pronation_deg": np.zeros_like(el),
+    }
     return fingertip_position(angles, upper_arm_m, forearm_m, hand_m)
 
 
-def reaching_error_cm(shoulder_deg, elbow_flexion_true_deg, elbow_flexion_pred_deg, upper_arm_m: float,
-                      forearm_m: float, hand_m: float) -> float:
+def reaching_error_cm(
+    shoulder_deg,
+    elbow_flexion_true_deg,
+    elbow_flexion_pred_deg,
+    upper_arm_m: float,
+    forearm_m: float,
+    hand_m: float,
+) -> float:
     """Target reaching error in cm at the end of one reach:
     ``100 * |fk(s_T, e_pred_T) - fk(s_T, e_true_T)|`` with ``s_T`` the measured shoulder angles at the reach's
     last sample T, ``e`` the elbow flexion (measured vs predicted) and the subject's segment lengths (m).

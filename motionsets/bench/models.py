@@ -81,8 +81,10 @@ class BenchModel:
     def __init__(self, seed: int = 0, **settings: Any):
         unknown = set(settings) - set(self.defaults)
         if unknown:
-            raise ModelError(f"{type(self).__name__} has no setting {', '.join(sorted(unknown))}; "
-                             f"settings: {', '.join(sorted(self.defaults)) or 'none'}")
+            raise ModelError(
+                f"{type(self).__name__} has no setting {', '.join(sorted(unknown))}; "
+                f"settings: {', '.join(sorted(self.defaults)) or 'none'}"
+            )
         self.seed = int(seed)
         self.settings = {**self.defaults, **settings}
         self._signature: tuple | None = None
@@ -107,9 +109,11 @@ class BenchModel:
         if len(val) == 0:
             raise ModelError(f"{self.name}: no validation windows (empty split)")
         if (train.inputs, train.outputs) != (val.inputs, val.outputs) or train.X.shape[1] != val.X.shape[1]:
-            raise ModelError(f"{self.name}: validation channels/window {val.inputs}->{val.outputs} "
-                             f"(W={val.X.shape[1]}) differ from training {train.inputs}->{train.outputs} "
-                             f"(W={train.X.shape[1]})")
+            raise ModelError(
+                f"{self.name}: validation channels/window {val.inputs}->{val.outputs} "
+                f"(W={val.X.shape[1]}) differ from training {train.inputs}->{train.outputs} "
+                f"(W={train.X.shape[1]})"
+            )
         self._signature = (train.inputs, train.outputs, train.reference, train.X.shape[1])
 
     def check_test(self, test: Windows) -> None:
@@ -121,7 +125,8 @@ class BenchModel:
             raise ModelError(
                 f"{self.name}: test windows (inputs {got[0]}, outputs {got[1]}, reference {got[2]!r}, W={got[3]}) "
                 f"do not match training (inputs {self._signature[0]}, outputs {self._signature[1]}, "
-                f"reference {self._signature[2]!r}, W={self._signature[3]})")
+                f"reference {self._signature[2]!r}, W={self._signature[3]})"
+            )
         if len(test) == 0:
             raise ModelError(f"{self.name}: no test windows (empty split)")
 
@@ -130,11 +135,14 @@ class BenchModel:
         self.check_test(test)
         y = np.asarray(self._predict_test(test), dtype=np.float64)
         if y.shape != (len(test), len(test.outputs)):
-            raise ModelError(f"{self.name}: predict returned shape {y.shape}, "
-                             f"expected {(len(test), len(test.outputs))}")
+            raise ModelError(
+                f"{self.name}: predict returned shape {y.shape}, expected {(len(test), len(test.outputs))}"
+            )
         if not np.isfinite(y).all():
-            raise ModelError(f"{self.name}: predictions contain {int((~np.isfinite(y)).sum())} NaN/inf values "
-                             "(diverged training?)")
+            raise ModelError(
+                f"{self.name}: predictions contain {int((~np.isfinite(y)).sum())} NaN/inf values "
+                "(diverged training?)"
+            )
         return y
 
     def _predict_test(self, test: Windows) -> np.ndarray:
@@ -251,7 +259,9 @@ class Ridge(BenchModel):
         self.check_fit_input(train, val)
         self.fs_ = _Standardizer(window_features(train.X))
         F, Fv = self._design(train.X), self._design(val.X)
-        self.alpha_, self.W_, val_mse = _fit_per_output(F, Fv, train.y_last, val.y_last, self.settings["alphas"])
+        self.alpha_, self.W_, val_mse = _fit_per_output(
+            F, Fv, train.y_last, val.y_last, self.settings["alphas"]
+        )
         return {"alpha": self.alpha_, "val_mse": val_mse}
 
     def predict(self, X: np.ndarray) -> np.ndarray:
@@ -263,8 +273,11 @@ class RBFNetwork(BenchModel):
     """Radial basis function network: Gaussian units on k-means centres of the standardised features, width
     the median distance between centres, linear (ridge) read-out with alpha picked on validation."""
 
-    defaults: ClassVar[dict[str, Any]] = {"n_centres": 64, "kmeans_iters": 25,
-                                          "alphas": (1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1e3)}
+    defaults: ClassVar[dict[str, Any]] = {
+        "n_centres": 64,
+        "kmeans_iters": 25,
+        "alphas": (1e-3, 1e-2, 0.1, 1.0, 10.0, 100.0, 1e3),
+    }
 
     def _hidden(self, X: np.ndarray) -> np.ndarray:
         F = self.fs_(window_features(X))
@@ -290,7 +303,9 @@ class RBFNetwork(BenchModel):
         dc = np.sqrt(((C[:, None] - C[None]) ** 2).sum(-1))
         self.width_ = float(np.median(dc[np.triu_indices(k, 1)])) if k > 1 else 1.0
         H, Hv = self._hidden(train.X), self._hidden(val.X)
-        self.alpha_, self.W_, val_mse = _fit_per_output(H, Hv, train.y_last, val.y_last, self.settings["alphas"])
+        self.alpha_, self.W_, val_mse = _fit_per_output(
+            H, Hv, train.y_last, val.y_last, self.settings["alphas"]
+        )
         return {"alpha": self.alpha_, "val_mse": val_mse, "n_centres": k}
 
     def predict(self, X: np.ndarray) -> np.ndarray:
@@ -326,9 +341,16 @@ def _cpu_has(flag: str) -> bool:
 class _TorchModel(BenchModel):
     """Shared training loop: Adam, minibatches, early stopping on validation loss, best weights restored."""
 
-    defaults: ClassVar[dict[str, Any]] = {"epochs": 60, "patience": 6, "batch_size": 256, "lr": 1e-3,
-                                          "weight_decay": 0.0, "threads": None, "bf16": None,
-                                          "time_budget_s": None}
+    defaults: ClassVar[dict[str, Any]] = {
+        "epochs": 60,
+        "patience": 6,
+        "batch_size": 256,
+        "lr": 1e-3,
+        "weight_decay": 0.0,
+        "threads": None,
+        "bf16": None,
+        "time_budget_s": None,
+    }
 
     def _build(self, n_in: int, n_out: int):
         raise NotImplementedError
@@ -377,7 +399,7 @@ class _TorchModel(BenchModel):
             self.net_.train()
             perm = torch.from_numpy(rng.permutation(n))
             for i in range(0, n, bs):
-                idx = perm[i:i + bs]
+                idx = perm[i : i + bs]
                 opt.zero_grad(set_to_none=True)
                 with torch.autocast("cpu", dtype=torch.bfloat16, enabled=bf16):
                     loss = self._loss(torch, self.net_, Xtr[idx], Ytr[idx])
@@ -386,8 +408,9 @@ class _TorchModel(BenchModel):
             val_mse = float(((self._predict_norm(Xv, val_plan) - Yv) ** 2).mean())
             history.append(val_mse)
             if not np.isfinite(val_mse):
-                raise ModelError(f"{self.name}: validation loss became {val_mse} at epoch {epoch + 1} "
-                                 "(training diverged)")
+                raise ModelError(
+                    f"{self.name}: validation loss became {val_mse} at epoch {epoch + 1} (training diverged)"
+                )
             if val_mse < best - 1e-6:
                 best, best_state, bad = val_mse, copy.deepcopy(self.net_.state_dict()), 0
             else:
@@ -399,8 +422,14 @@ class _TorchModel(BenchModel):
         if best_state is not None:
             self.net_.load_state_dict(best_state)
         self.net_.eval()
-        return {"epochs": len(history), "best_epoch": int(np.argmin(history)) + 1, "train_windows": int(n),
-                "val_mse_norm": float(best), "fit_s": time.perf_counter() - t0, "bf16": bf16}
+        return {
+            "epochs": len(history),
+            "best_epoch": int(np.argmin(history)) + 1,
+            "train_windows": int(n),
+            "val_mse_norm": float(best),
+            "fit_s": time.perf_counter() - t0,
+            "bf16": bf16,
+        }
 
     def _plan(self, windows: Windows) -> tuple[np.ndarray, np.ndarray] | None:
         """How ``windows`` are evaluated: None, each window on its own (models without a hop)."""
@@ -414,13 +443,13 @@ class _TorchModel(BenchModel):
         if plan is None:
             with torch.no_grad():
                 for i in range(0, Xn.shape[0], batch):
-                    out.append(self._forward_last(self.net_, Xn[i:i + batch]))
+                    out.append(self._forward_last(self.net_, Xn[i : i + batch]))
             return torch.cat(out)
         anchor, back = plan
         uniq, inv = np.unique(anchor, return_inverse=True)
         with torch.no_grad():
             for i in range(0, len(uniq), batch):
-                out.append(self.net_(Xn[torch.from_numpy(uniq[i:i + batch])]))
+                out.append(self.net_(Xn[torch.from_numpy(uniq[i : i + batch])]))
         full = torch.cat(out)  # (anchors, W, C_out)
         step = Xn.shape[1] - 1 - back
         return full[torch.from_numpy(inv.reshape(-1)), torch.from_numpy(step)]
@@ -440,8 +469,13 @@ class _TorchModel(BenchModel):
 class MLP(_TorchModel):
     """Multilayer perceptron on :func:`window_features`: two hidden layers (ReLU), Adam, early stopping."""
 
-    defaults: ClassVar[dict[str, Any]] = {**_TorchModel.defaults, "hidden": 128, "epochs": 200,
-                                          "patience": 15, "weight_decay": 1e-4}
+    defaults: ClassVar[dict[str, Any]] = {
+        **_TorchModel.defaults,
+        "hidden": 128,
+        "epochs": 200,
+        "patience": 15,
+        "weight_decay": 1e-4,
+    }
 
     def _fit_input_norm(self, train: Windows) -> None:
         self.xs_ = _Standardizer(window_features(train.X))
@@ -452,8 +486,13 @@ class MLP(_TorchModel):
     def _build(self, n_in: int, n_out: int):
         torch = _torch()
         h = int(self.settings["hidden"])
-        return torch.nn.Sequential(torch.nn.Linear(n_in, h), torch.nn.ReLU(), torch.nn.Linear(h, h),
-                                   torch.nn.ReLU(), torch.nn.Linear(h, n_out))
+        return torch.nn.Sequential(
+            torch.nn.Linear(n_in, h),
+            torch.nn.ReLU(),
+            torch.nn.Linear(h, h),
+            torch.nn.ReLU(),
+            torch.nn.Linear(h, n_out),
+        )
 
     def _train_arrays(self, train: Windows):
         return train.X, train.y_last
@@ -510,9 +549,16 @@ class CNNLSTM(_TorchModel):
     CPUs with AMX/AVX512-BF16 (weights and optimiser stay float32).
     """
 
-    defaults: ClassVar[dict[str, Any]] = {**_TorchModel.defaults, "conv_channels": 64, "kernel": 5,
-                                          "hidden": 256, "layers": 2, "train_stride": None,
-                                          "max_train_windows": 400, "predict_hop": 1}
+    defaults: ClassVar[dict[str, Any]] = {
+        **_TorchModel.defaults,
+        "conv_channels": 64,
+        "kernel": 5,
+        "hidden": 256,
+        "layers": 2,
+        "train_stride": None,
+        "max_train_windows": 400,
+        "predict_hop": 1,
+    }
 
     def _plan(self, windows: Windows) -> tuple[np.ndarray, np.ndarray] | None:
         hop = int(self.settings["predict_hop"])
@@ -522,8 +568,9 @@ class CNNLSTM(_TorchModel):
 
     def _build(self, n_in: int, n_out: int):
         s = self.settings
-        return build_cnn_lstm(n_in, n_out, int(s["conv_channels"]), int(s["kernel"]), int(s["hidden"]),
-                              int(s["layers"]))
+        return build_cnn_lstm(
+            n_in, n_out, int(s["conv_channels"]), int(s["kernel"]), int(s["hidden"]), int(s["layers"])
+        )
 
     def _train_arrays(self, train: Windows):
         stride = self.settings["train_stride"]

@@ -26,8 +26,20 @@ from motionsets.provenance import code_revision, package_versions
 from motionsets.store.errors import MotionsetsError
 from schemas.benchmark import BenchmarkResult, Metric
 
-__all__ = ["DIGEST_EXCLUDED", "DIGEST_MODULES", "FitError", "FoldWindows", "JobOutput", "code_digest", "code_files",
-           "fold_windows", "input_hash", "memo_from_cache", "prediction_key", "run_job"]
+__all__ = [
+    "DIGEST_EXCLUDED",
+    "DIGEST_MODULES",
+    "FitError",
+    "FoldWindows",
+    "JobOutput",
+    "code_digest",
+    "code_files",
+    "fold_windows",
+    "input_hash",
+    "memo_from_cache",
+    "prediction_key",
+    "run_job",
+]
 
 JOINTS = ("elbow_flexion", "forearm_pronation")
 VAL_STRIDE = 5
@@ -97,7 +109,9 @@ def code_digest(files: dict[str, Path] | None = None) -> str:
 
 def input_hash(config: dict[str, Any], checksums: dict[str, str]) -> str:
     """sha256 of a job's configuration, the checksums of the data it reads, and the benchmark code."""
-    blob = json.dumps({"config": config, "data": checksums, "code": code_digest()}, sort_keys=True, default=str)
+    blob = json.dumps(
+        {"config": config, "data": checksums, "code": code_digest()}, sort_keys=True, default=str
+    )
     return hashlib.sha256(blob.encode()).hexdigest()
 
 
@@ -107,8 +121,9 @@ class JobOutput:
     curves: dict[str, np.ndarray] = field(default_factory=dict)  # seed-0 predictions for the figures
 
 
-def _score_subject(fw: FoldWindows, y_pred: np.ndarray, mask: np.ndarray, data: BenchData,
-                   ends_out: list | None) -> dict[str, float]:
+def _score_subject(
+    fw: FoldWindows, y_pred: np.ndarray, mask: np.ndarray, data: BenchData, ends_out: list | None
+) -> dict[str, float]:
     """Metrics of the test windows in ``mask`` (one test subject)."""
     test = fw.test
     yt, yp = test.y_last[mask].astype(np.float64), y_pred[mask]
@@ -135,12 +150,19 @@ def _score_subject(fw: FoldWindows, y_pred: np.ndarray, mask: np.ndarray, data: 
         if seg is None:
             continue
         for end in reach_ends(ep):
-            err = reaching_error_cm(sh[: end + 1], el_true[: end + 1], el_pred[: end + 1], seg.upper_arm_m,
-                                    seg.forearm_m, seg.hand_m)
+            err = reaching_error_cm(
+                sh[: end + 1],
+                el_true[: end + 1],
+                el_pred[: end + 1],
+                seg.upper_arm_m,
+                seg.forearm_m,
+                seg.hand_m,
+            )
             errs.append(err)
             if ends_out is not None:
-                tip = fingertip_position_m(sh[end:end + 1], el_true[end:end + 1], seg.upper_arm_m, seg.forearm_m,
-                                           seg.hand_m)[0]
+                tip = fingertip_position_m(
+                    sh[end : end + 1], el_true[end : end + 1], seg.upper_arm_m, seg.forearm_m, seg.hand_m
+                )[0]
                 ends_out.append((subj, ep.meta.task, float(np.degrees(np.arctan2(tip[1], tip[0]))), err))
     if errs:
         out["reaching_error_cm"] = float(np.mean(errs))
@@ -162,7 +184,7 @@ class FitError(MotionsetsError):
 def _survives_pickle(err: BaseException) -> bool:
     try:
         pickle.loads(pickle.dumps(err))
-    except Exception:  # noqa: BLE001 - any failure to rebuild it counts
+    except Exception:
         return False
     return True
 
@@ -187,7 +209,9 @@ def _fit_unit(unit: tuple[int, tuple[int, ...]]) -> tuple[dict[str, Any], dict[i
             raise FitError.of(err) from None  # a worker's error goes back pickled: send one that unpickles
         raise
     if "epochs" in info:
-        _WORK["log"](f"    fold {first.fold.key} seed {seed}: {info['epochs']} epochs, {info.get('fit_s', 0):.0f} s")
+        _WORK["log"](
+            f"    fold {first.fold.key} seed {seed}: {info['epochs']} epochs, {info.get('fit_s', 0):.0f} s"
+        )
     return info, preds
 
 
@@ -204,8 +228,15 @@ def _fit_units(model: str, seeds: list[int], fold_ws: list[FoldWindows]) -> list
     return [(seed, tuple(idx)) for seed in fit_seeds for idx in by_train.values()]
 
 
-def _fit_all(name: str, model: str, settings: dict[str, Any], seeds: list[int], fold_ws: list[FoldWindows],
-             workers: int, log) -> dict[tuple[int, int], tuple[dict[str, Any], np.ndarray]]:
+def _fit_all(
+    name: str,
+    model: str,
+    settings: dict[str, Any],
+    seeds: list[int],
+    fold_ws: list[FoldWindows],
+    workers: int,
+    log,
+) -> dict[tuple[int, int], tuple[dict[str, Any], np.ndarray]]:
     """(fold index, seed) -> (fit info, test predictions), fitting in ``workers`` forked processes."""
     units = _fit_units(model, seeds, fold_ws)
     _WORK.update(name=name, model=model, settings=settings, fold_ws=fold_ws, log=log)
@@ -219,7 +250,7 @@ def _fit_all(name: str, model: str, settings: dict[str, Any], seeds: list[int], 
         _WORK.clear()
     out = {}
     for (seed, fold_idx), (info, preds) in zip(units, done, strict=True):
-        for s in (seeds if MODELS[model].deterministic else [seed]):
+        for s in seeds if MODELS[model].deterministic else [seed]:
             for i in fold_idx:
                 out[(i, s)] = (info, preds[i])
     return out
@@ -239,18 +270,28 @@ def memo_from_cache(arrays, record: BenchmarkResult, settings: dict[str, Any], m
             k = prediction_key(fold, seed)
             if k not in arrays:
                 return False
-            entries[_memo_key(record.scenario, record.config["reference"], record.model, settings, fold, seed)] = (
-                dict(fit.get(f"{fold}/{seed}", {})), np.asarray(arrays[k], dtype=np.float64))
+            entries[
+                _memo_key(record.scenario, record.config["reference"], record.model, settings, fold, seed)
+            ] = (dict(fit.get(f"{fold}/{seed}", {})), np.asarray(arrays[k], dtype=np.float64))
     memo.update(entries)
     return True
 
 
-def _memo_key(scenario: str, reference: str, model: str, settings: dict[str, Any], fold: str, seed: int) -> str:
+def _memo_key(
+    scenario: str, reference: str, model: str, settings: dict[str, Any], fold: str, seed: int
+) -> str:
     return json.dumps([scenario, reference, model, settings, fold, seed], sort_keys=True, default=str)
 
 
-def _from_members(scenario: str, model: str, reference: str, settings: dict[str, Any], seeds: list[int],
-                  fold_ws: list[FoldWindows], memo: dict | None):
+def _from_members(
+    scenario: str,
+    model: str,
+    reference: str,
+    settings: dict[str, Any],
+    seeds: list[int],
+    fold_ws: list[FoldWindows],
+    memo: dict | None,
+):
     """A combined model's predictions from its members' predictions in ``memo``; None when one is missing."""
     cls = MODELS[model]
     specs = cls.member_specs(settings)
@@ -262,14 +303,26 @@ def _from_members(scenario: str, model: str, reference: str, settings: dict[str,
             got = [memo.get(_memo_key(scenario, reference, n, s, fw.fold.key, seed)) for n, s in specs]
             if any(g is None for g in got):
                 return None
-            info = {f"{n}.{k}": v for (n, _), (inf, _) in zip(specs, got, strict=True) for k, v in inf.items()}
+            info = {
+                f"{n}.{k}": v for (n, _), (inf, _) in zip(specs, got, strict=True) for k, v in inf.items()
+            }
             out[(i, seed)] = (info, cls.combine([y for _, y in got]))
     return out
 
 
-def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows], seeds: list[int],
-            settings: dict[str, Any], data: BenchData, config: dict[str, Any], log=print, workers: int = 1,
-            memo: dict | None = None) -> JobOutput:
+def run_job(
+    scenario: str,
+    model: str,
+    reference: str,
+    fold_ws: list[FoldWindows],
+    seeds: list[int],
+    settings: dict[str, Any],
+    data: BenchData,
+    config: dict[str, Any],
+    log=print,
+    workers: int = 1,
+    memo: dict | None = None,
+) -> JobOutput:
     """Fit ``model`` on every fold and seed, score it per test subject, and build the validated record.
 
     Fits run in ``workers`` processes; folds that share their training data share a fit. ``memo`` (a dict
@@ -296,12 +349,16 @@ def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows
             info, y = fitted[(i, seed)]
             if memo is not None:
                 memo[_memo_key(scenario, reference, model, settings, fw.fold.key, seed)] = (info, y)
-            fit_info[f"{fw.fold.key}/{seed}"] = {k: v for k, v in info.items() if isinstance(v, (int, float, bool))}
+            fit_info[f"{fw.fold.key}/{seed}"] = {
+                k: v for k, v in info.items() if isinstance(v, (int, float, bool))
+            }
             subj_of_window = np.array([fw.test.subjects[e] or "synthetic" for e in fw.test.episode])
             subjects = sorted(set(subj_of_window))
             scores = {}
             for s in subjects:
-                scores[s] = _score_subject(fw, y, subj_of_window == s, data, ends if seed == seeds[0] else None)
+                scores[s] = _score_subject(
+                    fw, y, subj_of_window == s, data, ends if seed == seeds[0] else None
+                )
             if cross_subject:
                 for s, sc in scores.items():
                     cross[f"{fw.fold.key}>{s}"].append(sc["elbow_rmse_deg"])
@@ -320,9 +377,11 @@ def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows
                     order = np.argsort(fw.test.t[sel])
                     curves[f"{fw.fold.key}|{ep.meta.episode_id}|true"] = fw.test.y_last[sel][order]
                     curves[f"{fw.fold.key}|{ep.meta.episode_id}|pred"] = y[sel][order].astype(np.float32)
-        log(f"  {scenario:18s} {model:12s} {reference:8s} seed {seed}: "
+        log(
+            f"  {scenario:18s} {model:12s} {reference:8s} seed {seed}: "
             f"{np.mean([v for (_, sd), v in per_key['elbow_rmse_deg'].items() if sd == seed]):.2f} deg "
-            f"({time.perf_counter() - t0:.0f} s)")
+            f"({time.perf_counter() - t0:.0f} s)"
+        )
     cross_subject: dict[str, dict[str, float]] = defaultdict(dict)
     for pair, vals in cross.items():
         train, test = pair.split(">")
@@ -333,9 +392,13 @@ def run_job(scenario: str, model: str, reference: str, fold_ws: list[FoldWindows
         if any((k, s) not in vals for k in keys for s in seeds):
             continue  # e.g. r of one subject undefined for some seed
         sm = summarize(vals)
-        metrics[name] = Metric(mean=sm["mean"], std_subjects=sm["std_subjects"], std_seeds=sm["std_seeds"],
-                               per_subject={k: float(np.mean([vals[(k, s)] for s in seeds])) for k in keys},
-                               cross_subject=dict(cross_subject) if name == "elbow_rmse_deg" else {})
+        metrics[name] = Metric(
+            mean=sm["mean"],
+            std_subjects=sm["std_subjects"],
+            std_seeds=sm["std_seeds"],
+            per_subject={k: float(np.mean([vals[(k, s)] for s in seeds])) for k in keys},
+            cross_subject=dict(cross_subject) if name == "elbow_rmse_deg" else {},
+        )
     if ends:
         curves["reach_ends"] = np.array([(a, e) for _, _, a, e in ends], dtype=np.float64)
         curves["reach_ends_label"] = np.array([f"{s}|{t}" for s, t, _, _ in ends])

@@ -153,8 +153,10 @@ def _twins(data: BenchData, subjects: Sequence[str], scenario: str) -> list[tupl
     missing = [s for s in subjects if s not in data.twins]
     if missing:
         listed = ", ".join(missing[:3]) + (f" and {len(missing) - 3} more" if len(missing) > 3 else "")
-        raise ScenarioUnavailable(f"{scenario}: no synthetic twin ({twin_id('<subject>')}) of {listed} in the "
-                                  f"store; make them with `{data.twins_command}`")
+        raise ScenarioUnavailable(
+            f"{scenario}: no synthetic twin ({twin_id('<subject>')}) of {listed} in the "
+            f"store; make them with `{data.twins_command}`"
+        )
     return [data.twins[s] for s in subjects]
 
 
@@ -172,8 +174,10 @@ def folds(scenario: str, data: BenchData, subjects: Sequence[str] | None = None)
         subjects = all_subjects
     absent = [s for s in subjects if s not in all_subjects]
     if absent:
-        raise ScenarioError(f"subject(s) {', '.join(absent)} absent from {data.real_ref} "
-                            f"(it has {', '.join(all_subjects) or 'no subjects'})")
+        raise ScenarioError(
+            f"subject(s) {', '.join(absent)} absent from {data.real_ref} "
+            f"(it has {', '.join(all_subjects) or 'no subjects'})"
+        )
     real = data.real
     out: list[Fold] = []
     if scenario in ("human-avg", "hybrid-all"):
@@ -187,17 +191,31 @@ def folds(scenario: str, data: BenchData, subjects: Sequence[str] | None = None)
                     train = train + _every_fifth(eps, holdout=False)
                     val = val + _every_fifth(eps, holdout=True)
                     refs.append(ref)
-            out.append(Fold(s, _need(train, f"{scenario} training data without {s}"),
-                            _need(val, f"{scenario} validation data (trial 5) without {s}"),
-                            _need(_of(real, subject=s), f"{scenario} test data of {s}"), refs, [data.real_ref]))
+            out.append(
+                Fold(
+                    s,
+                    _need(train, f"{scenario} training data without {s}"),
+                    _need(val, f"{scenario} validation data (trial 5) without {s}"),
+                    _need(_of(real, subject=s), f"{scenario} test data of {s}"),
+                    refs,
+                    [data.real_ref],
+                )
+            )
     elif scenario == "drl":
         twins = _twins(data, all_subjects, scenario)
         train = [e for _, eps in twins for e in _every_fifth(eps, holdout=False)]
         val = [e for _, eps in twins for e in _every_fifth(eps, holdout=True)]
         for s in subjects:
-            out.append(Fold(s, _need(train, "drl synthetic training data"), _need(val, "drl validation data"),
-                            _need(_of(real, subject=s), f"drl test data of {s}"), [r for r, _ in twins],
-                            [data.real_ref]))
+            out.append(
+                Fold(
+                    s,
+                    _need(train, "drl synthetic training data"),
+                    _need(val, "drl validation data"),
+                    _need(_of(real, subject=s), f"drl test data of {s}"),
+                    [r for r, _ in twins],
+                    [data.real_ref],
+                )
+            )
     elif scenario in ("human-sparse", "hybrid"):
         if len(all_subjects) < 2:
             raise ScenarioError(f"{scenario} tests across subjects and needs 2 or more; got {all_subjects}")
@@ -206,27 +224,45 @@ def folds(scenario: str, data: BenchData, subjects: Sequence[str] | None = None)
             val = _of(real, subject=s, task=SPARSE_TASK, trial=2)
             refs = [data.real_ref]
             if scenario == "hybrid":
-                (ref, eps), = _twins(data, [s], scenario)
+                ((ref, eps),) = _twins(data, [s], scenario)
                 missing_task = [e for e in eps if e.meta.task != SPARSE_TASK]
                 if not missing_task:
-                    raise ScenarioError(f"hybrid: twin {ref} of {s} has no episode of a task other than "
-                                        f"{SPARSE_TASK} (tasks: {sorted({e.meta.task for e in eps})})")
+                    raise ScenarioError(
+                        f"hybrid: twin {ref} of {s} has no episode of a task other than "
+                        f"{SPARSE_TASK} (tasks: {sorted({e.meta.task for e in eps})})"
+                    )
                 train = train + _every_fifth(missing_task, holdout=False)
                 val = val + _every_fifth(missing_task, holdout=True)
                 refs.append(ref)
-            out.append(Fold(s, _need(train, f"{scenario}: {s} trial 1 of {SPARSE_TASK}"),
-                            _need(val, f"{scenario}: {s} trial 2 of {SPARSE_TASK}"),
-                            _need(_of(real, subject=lambda x, s=s: x != s), f"{scenario} test subjects"),
-                            refs, [data.real_ref]))
+            out.append(
+                Fold(
+                    s,
+                    _need(train, f"{scenario}: {s} trial 1 of {SPARSE_TASK}"),
+                    _need(val, f"{scenario}: {s} trial 2 of {SPARSE_TASK}"),
+                    _need(_of(real, subject=lambda x, s=s: x != s), f"{scenario} test subjects"),
+                    refs,
+                    [data.real_ref],
+                )
+            )
     elif scenario == "synthetic-circle8":
         if data.circle8 is None:
-            raise ScenarioUnavailable(f"synthetic-circle8: no {CIRCLE8_ID} in the store; make it with "
-                                      "`python -m generators.reaching --height 0.90`")
+            raise ScenarioUnavailable(
+                f"synthetic-circle8: no {CIRCLE8_ID} in the store; make it with "
+                "`python -m generators.reaching --height 0.90`"
+            )
         ref, eps = data.circle8
         rest, test = _every_fifth(eps, holdout=False), _every_fifth(eps, holdout=True)
         train, val = _every_fifth(rest, holdout=False), _every_fifth(rest, holdout=True)
-        out.append(Fold("synthetic", _need(train, "circle8 training"), _need(val, "circle8 validation"),
-                        _need(test, "circle8 test"), [ref], [ref]))
+        out.append(
+            Fold(
+                "synthetic",
+                _need(train, "circle8 training"),
+                _need(val, "circle8 validation"),
+                _need(test, "circle8 test"),
+                [ref],
+                [ref],
+            )
+        )
     return out
 
 
@@ -239,6 +275,9 @@ def reach_ends(ep: Episode) -> np.ndarray:
         ends = np.flatnonzero(out & ~np.append(out[1:], False))
         if len(ends):
             return ends
-    n = len(np.asarray(ep.channels["time_s"])) if "time_s" in ep.channels else \
-        len(next(iter(ep.channels.values())))
+    n = (
+        len(np.asarray(ep.channels["time_s"]))
+        if "time_s" in ep.channels
+        else len(next(iter(ep.channels.values())))
+    )
     return np.array([n - 1])

@@ -49,13 +49,17 @@ def streaming_module(model: CNNLSTM, window: int):
             self.n_layers = int(net.lstm.num_layers)
             hidden = int(net.lstm.hidden_size)
             with torch.no_grad():
-                self.register_buffer("conv_w", net.conv.weight.detach().reshape(net.conv.out_channels, -1).clone())
+                self.register_buffer(
+                    "conv_w", net.conv.weight.detach().reshape(net.conv.out_channels, -1).clone()
+                )
                 self.register_buffer("conv_b", net.conv.bias.detach().clone())
                 w_ih, w_hh, b = [], [], []
                 for k in range(self.n_layers):
                     w_ih.append(getattr(net.lstm, f"weight_ih_l{k}").detach().clone())
                     w_hh.append(getattr(net.lstm, f"weight_hh_l{k}").detach().clone())
-                    b.append((getattr(net.lstm, f"bias_ih_l{k}") + getattr(net.lstm, f"bias_hh_l{k}")).detach())
+                    b.append(
+                        (getattr(net.lstm, f"bias_ih_l{k}") + getattr(net.lstm, f"bias_hh_l{k}")).detach()
+                    )
                 self.w_ih = w_ih
                 self.w_hh = w_hh
                 self.b = b
@@ -153,6 +157,12 @@ def latency_ms(module, x: np.ndarray, repeats: int = 1, threads: int = 1) -> dic
                 dt = (time.perf_counter_ns() - t0) / 1e6
                 (first if i == 0 else times).append(dt)
     a = np.asarray(times)
-    return {"p50_ms": float(np.percentile(a, 50)), "p90_ms": float(np.percentile(a, 90)),
-            "p99_ms": float(np.percentile(a, 99)), "max_ms": float(a.max()), "first_sample_ms": float(np.mean(first)),
-            "n_samples": int(a.size), "threads": threads}
+    return {
+        "p50_ms": float(np.percentile(a, 50)),
+        "p90_ms": float(np.percentile(a, 90)),
+        "p99_ms": float(np.percentile(a, 99)),
+        "max_ms": float(a.max()),
+        "first_sample_ms": float(np.mean(first)),
+        "n_samples": int(a.size),
+        "threads": threads,
+    }

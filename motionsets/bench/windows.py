@@ -57,24 +57,44 @@ class Windows:
         return self.Y[:, -1]
 
     def subset(self, mask: np.ndarray) -> Windows:
-        return Windows(self.X[mask], self.Y[mask], self.episode[mask], self.t[mask], self.inputs, self.outputs,
-                       self.reference, self.episode_ids, self.subjects, self.tasks)
+        return Windows(
+            self.X[mask],
+            self.Y[mask],
+            self.episode[mask],
+            self.t[mask],
+            self.inputs,
+            self.outputs,
+            self.reference,
+            self.episode_ids,
+            self.subjects,
+            self.tasks,
+        )
 
 
 def _episode_array(ep, names: Sequence[str]) -> np.ndarray:
     missing = [n for n in names if n not in ep.channels]
     if missing:
-        raise WindowsError(f"episode {ep.meta.episode_id!r} has no channel {', '.join(missing)} "
-                           f"(it has {', '.join(sorted(ep.channels))})")
+        raise WindowsError(
+            f"episode {ep.meta.episode_id!r} has no channel {', '.join(missing)} "
+            f"(it has {', '.join(sorted(ep.channels))})"
+        )
     cols = [np.asarray(ep.channels[n], dtype=np.float64).reshape(-1) for n in names]
     lengths = {len(c) for c in cols}
     if len(lengths) != 1:
-        raise WindowsError(f"episode {ep.meta.episode_id!r}: channels {list(names)} differ in length {lengths}")
+        raise WindowsError(
+            f"episode {ep.meta.episode_id!r}: channels {list(names)} differ in length {lengths}"
+        )
     return np.stack(cols, axis=1)
 
 
-def make_windows(episodes: Sequence, window: int, stride: int, inputs: Sequence[str], outputs: Sequence[str],
-                 reference: str = "absolute") -> Windows:
+def make_windows(
+    episodes: Sequence,
+    window: int,
+    stride: int,
+    inputs: Sequence[str],
+    outputs: Sequence[str],
+    reference: str = "absolute",
+) -> Windows:
     """Causal windows of ``episodes`` (store ``Episode`` objects: ``.meta`` and ``.channels``).
 
     Windows end at the last sample of each episode and every ``stride`` samples before it, so the end of

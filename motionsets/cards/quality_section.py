@@ -31,8 +31,14 @@ def recorded_quality(manifest: DatasetManifest) -> DatasetQuality | None:
 def measured(quality: DatasetQuality, episodes: Sequence) -> dict[str, float | int | None]:
     """The quality numbers of ``episodes``, recomputed from their channels."""
     numbers = tracking_quality(episodes)
-    any_joint, per_joint = joint_limit_fractions(episodes, quality.joint_limits_deg, quality.joint_limit_margin_deg)
-    return {**numbers, "joint_limit_fraction": any_joint, **{f"at_limit:{k}": v for k, v in per_joint.items()}}
+    any_joint, per_joint = joint_limit_fractions(
+        episodes, quality.joint_limits_deg, quality.joint_limit_margin_deg
+    )
+    return {
+        **numbers,
+        "joint_limit_fraction": any_joint,
+        **{f"at_limit:{k}": v for k, v in per_joint.items()},
+    }
 
 
 def quality_view(manifest: DatasetManifest, episodes: Sequence) -> QualityView | None:
@@ -41,22 +47,50 @@ def quality_view(manifest: DatasetManifest, episodes: Sequence) -> QualityView |
         return None
     m = measured(quality, episodes)
     t = quality.thresholds
-    worst = "none" if m["worst_target_id"] is None else f"target {m['worst_target_id']}, {m['worst_target_mean_error_cm']:.3f} cm"
+    worst = (
+        "none"
+        if m["worst_target_id"] is None
+        else f"target {m['worst_target_id']}, {m['worst_target_mean_error_cm']:.3f} cm"
+    )
     rows = [
-        ("mean fingertip-to-point distance", f"{m['mean_error_cm']:.3f} cm", f"at most {t.max_mean_error_cm:g} cm"),
-        ("95th percentile of that distance", f"{m['p95_error_cm']:.3f} cm", f"at most {t.max_p95_error_cm:g} cm"),
+        (
+            "mean fingertip-to-point distance",
+            f"{m['mean_error_cm']:.3f} cm",
+            f"at most {t.max_mean_error_cm:g} cm",
+        ),
+        (
+            "95th percentile of that distance",
+            f"{m['p95_error_cm']:.3f} cm",
+            f"at most {t.max_p95_error_cm:g} cm",
+        ),
         ("worst target (mean distance)", worst, ""),
-        (f"frames with a joint within {quality.joint_limit_margin_deg:g} deg of a limit",
-         f"{100 * m['joint_limit_fraction']:.1f}%", ""),
+        (
+            f"frames with a joint within {quality.joint_limit_margin_deg:g} deg of a limit",
+            f"{100 * m['joint_limit_fraction']:.1f}%",
+            "",
+        ),
     ]
-    rows += [(f"  {name}", f"{100 * m[f'at_limit:{name}']:.1f}%", "")
-             for name in quality.joint_limits_deg if m[f"at_limit:{name}"] > 0]
-    inside = "inside" if not quality.outside_training_distribution else "outside: " + "; ".join(
-        quality.outside_training_distribution)
-    rows.append(("the policy's training distribution", f"{quality.training_distribution}: {inside}",
-                 "inside" if t.require_training_distribution else "not required"))
+    rows += [
+        (f"  {name}", f"{100 * m[f'at_limit:{name}']:.1f}%", "")
+        for name in quality.joint_limits_deg
+        if m[f"at_limit:{name}"] > 0
+    ]
+    inside = (
+        "inside"
+        if not quality.outside_training_distribution
+        else "outside: " + "; ".join(quality.outside_training_distribution)
+    )
+    rows.append(
+        (
+            "the policy's training distribution",
+            f"{quality.training_distribution}: {inside}",
+            "inside" if t.require_training_distribution else "not required",
+        )
+    )
     return QualityView(
-        verdict=VERDICT_KEPT if quality.problems else VERDICT_PASSED, problems=list(quality.problems), rows=rows
+        verdict=VERDICT_KEPT if quality.problems else VERDICT_PASSED,
+        problems=list(quality.problems),
+        rows=rows,
     )
 
 
@@ -72,6 +106,8 @@ def recorded_vs_data(manifest: DatasetManifest, episodes: Sequence, tolerance: f
         if abs(recorded - float(m[name])) > tolerance:
             problems.append(f"manifest.json records quality {name} {recorded}, the data give {m[name]}")
     if quality.worst_target_id != m["worst_target_id"]:
-        problems.append(f"manifest.json records the worst target {quality.worst_target_id}, the data give "
-                        f"{m['worst_target_id']}")
+        problems.append(
+            f"manifest.json records the worst target {quality.worst_target_id}, the data give "
+            f"{m['worst_target_id']}"
+        )
     return problems

@@ -210,7 +210,9 @@ def render_text(
         origin=origin,
         tasks=tasks,
         synthetic=synthetic,
-        variation=_rows({k: v for k, v in manifest.variation_mapping().items() if k != "quality"}, "variation"),
+        variation=_rows(
+            {k: v for k, v in manifest.variation_mapping().items() if k != "quality"}, "variation"
+        ),
         quality=quality_view(manifest, episodes),
         sim_convention=manifest.angle_convention == ANGLE_CONVENTION,
         sim_convention_name=ANGLE_CONVENTION,

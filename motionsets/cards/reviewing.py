@@ -90,8 +90,9 @@ def _quality_problems(src: str, manifest, episodes, card_sections: dict, exp_sec
         return []
     problems = [f"{src}: {p}" for p in recorded_vs_data(manifest, episodes)]
     if "Quality" in card_sections and view.verdict not in card_sections["Quality"][1]:
-        problems.append(f"{src}:{card_sections['Quality'][0]}: the quality verdict is not the data's: "
-                        f"{view.verdict!r}")
+        problems.append(
+            f"{src}:{card_sections['Quality'][0]}: the quality verdict is not the data's: {view.verdict!r}"
+        )
     top = "\n".join(card_sections.get("(top)", (0, []))[1])
     for problem in view.problems:
         if f"> - {problem}" not in top:
@@ -130,7 +131,7 @@ def review(card_path: str | Path, dataset=None) -> list[str]:
 
     try:
         ds = dataset if dataset is not None else _load_for(card_path, fm_data)
-    except Exception as err:  # noqa: BLE001 - any failure to open the dataset is reported as a problem
+    except Exception as err:
         return [*problems, f"{src}: cannot open the dataset to compare with: {err}"]
     manifest, episodes = ds.manifest, list(ds.episodes)
     stats = compute_stats(episodes)

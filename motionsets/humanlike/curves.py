@@ -16,7 +16,7 @@ def time_normalise(x: np.ndarray, n_points: int = 101) -> np.ndarray:
     dst = np.linspace(0.0, 1.0, n_points)
     flat = x.reshape(len(x), -1)
     out = np.stack([np.interp(dst, src, flat[:, j]) for j in range(flat.shape[1])], axis=1)
-    return out.reshape((n_points,) + x.shape[1:])
+    return out.reshape((n_points, *x.shape[1:]))
 
 
 def pearson(a: np.ndarray, b: np.ndarray) -> float:

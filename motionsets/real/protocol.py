@@ -111,7 +111,9 @@ class ProtocolTargets(BaseModel):
 TABLE_HEIGHT_M = 0.74
 
 
-def default_table_below_shoulder_m(height_m: float, seat_m: float = 0.45, table_m: float = TABLE_HEIGHT_M) -> float:
+def default_table_below_shoulder_m(
+    height_m: float, seat_m: float = 0.45, table_m: float = TABLE_HEIGHT_M
+) -> float:
     """Shoulder centre above the table (m) for a seated subject of ``height_m``: ``0.34 H + seat - table``
     (seated acromion height about 0.34 x stature above the seat; a 0.45 m seat, a 0.74 m table)."""
     return 0.34 * float(height_m) + seat_m - table_m

@@ -86,7 +86,7 @@ def validate_episodes(episodes: Sequence[Episode], channels: Sequence[ChannelSpe
             per_episode.append(f"episode {eid!r}: channels differ in length T: {lengths}")
     if len(per_episode) > _MAX_LISTED:
         extra = len(per_episode) - _MAX_LISTED
-        per_episode = per_episode[:_MAX_LISTED] + [f"... and {extra} more problem(s) of the episodes"]
+        per_episode = [*per_episode[:_MAX_LISTED], f"... and {extra} more problem(s) of the episodes"]
     return problems + per_episode
 
 

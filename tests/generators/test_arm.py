@@ -18,9 +18,16 @@ def _pose(model, degrees):
 
 def test_every_element_is_named():
     model = build_model()
-    for kind, count in (("body", model.nbody), ("joint", model.njnt), ("site", model.nsite),
-                        ("actuator", model.nu), ("geom", model.ngeom)):
-        names = [mujoco.mj_id2name(model, getattr(mujoco.mjtObj, f"mjOBJ_{kind.upper()}"), i) for i in range(count)]
+    for kind, count in (
+        ("body", model.nbody),
+        ("joint", model.njnt),
+        ("site", model.nsite),
+        ("actuator", model.nu),
+        ("geom", model.ngeom),
+    ):
+        names = [
+            mujoco.mj_id2name(model, getattr(mujoco.mjtObj, f"mjOBJ_{kind.upper()}"), i) for i in range(count)
+        ]
         assert all(names), f"unnamed {kind}: {names}"
     assert [model.joint(i).name for i in range(model.njnt)] == list(JOINT_NAMES)
 

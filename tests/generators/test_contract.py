@@ -34,8 +34,12 @@ def test_analytic_forward_kinematics_equals_mujoco_at_random_postures():
 def test_arm_xml_joint_axes_are_the_conventions_axes():
     joints = {j.get("name"): j.get("axis") for j in ET.parse(ARM_XML).iter("joint") if j.get("name")}
     signed = {"1 0 0": "+x", "-1 0 0": "-x", "0 1 0": "+y", "0 -1 0": "-y", "0 0 1": "+z", "0 0 -1": "-z"}
-    convention = [*conventions.SHOULDER_AXES, conventions.ELBOW_AXES[0], conventions.ELBOW_AXES[2],
-                  *conventions.WRIST_AXES]
+    convention = [
+        *conventions.SHOULDER_AXES,
+        conventions.ELBOW_AXES[0],
+        conventions.ELBOW_AXES[2],
+        *conventions.WRIST_AXES,
+    ]
     assert [signed[joints[name]] for name in JOINT_NAMES] == convention
     assert tuple(f"{name}_deg" for name in JOINT_NAMES) == JOINT_ANGLE_CHANNELS == conventions.ANGLE_CHANNELS
 

@@ -37,7 +37,9 @@ def _digest(records) -> str:
 
 def _golden_rollout(policy, **options):
     task = ReachingTask(timing=SHORT)
-    envs = [ReachingEnv.from_task(task, target_order=[1, 4], initial_noise_rad=0.02, **options) for _ in range(2)]
+    envs = [
+        ReachingEnv.from_task(task, target_order=[1, 4], initial_noise_rad=0.02, **options) for _ in range(2)
+    ]
     return rollout(policy, envs, seeds=[3, 4])
 
 
@@ -73,7 +75,9 @@ def test_motor_noise_grows_with_the_command():
 
 
 def _one_target():
-    layout = TargetLayout(name="one", centre_forward_m=0.4, centre_left_m=-0.05, targets=[{"id": 1, "offset_m": (0.2, 0, 0)}])
+    layout = TargetLayout(
+        name="one", centre_forward_m=0.4, centre_left_m=-0.05, targets=[{"id": 1, "offset_m": (0.2, 0, 0)}]
+    )
     return layout, 0.9, ArmGeometry()
 
 
@@ -90,8 +94,9 @@ def test_the_out_phase_follows_a_lifted_shape_and_nothing_else_changes():
     layout, height, arm = _one_target()
     s = np.linspace(0, 1, 101)
     shape = np.column_stack([s, np.zeros_like(s), 0.25 * np.sin(np.pi * s)])  # lifted a quarter of the chord
-    env = ReachingEnv.from_task(ReachingTask(layout=layout, desk_height_m=height, arm=arm, timing=SHORT),
-                                out_path_shape=shape)
+    env = ReachingEnv.from_task(
+        ReachingTask(layout=layout, desk_height_m=height, arm=arm, timing=SHORT), out_path_shape=shape
+    )
     plain = ReachingEnv.from_task(ReachingTask(layout=layout, desk_height_m=height, arm=arm, timing=SHORT))
     env.reset(seed=0)
     plain.reset(seed=0)

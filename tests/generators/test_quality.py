@@ -40,7 +40,10 @@ def test_the_releases_tasks_lie_inside_the_bundled_policys_training(trained):
         (ReachingTask(desk_height_m=1.4), "above the shoulder"),
         (ReachingTask(arm=ArmGeometry.from_body(2.1, 90)), "x the trained arm's"),
         (ReachingTask(timing=Timing(out_s=3.0)), "timing.out_s"),
-        (ReachingTask(layout=TargetLayout(name="up", targets=(Target(id=1, offset_m=(0.1, 0.0, 0.3)),))), "rises"),
+        (
+            ReachingTask(layout=TargetLayout(name="up", targets=(Target(id=1, offset_m=(0.1, 0.0, 0.3)),))),
+            "rises",
+        ),
     ],
 )
 def test_tasks_outside_the_training_distribution_are_named(trained, task, message):
@@ -50,8 +53,12 @@ def test_tasks_outside_the_training_distribution_are_named(trained, task, messag
 
 def test_a_task_outside_the_training_distribution_is_refused_before_the_rollout(tmp_path):
     started = time.perf_counter()
-    done = subprocess.run([sys.executable, "-m", "generators.reaching", "--height", "1.4", "--out", str(tmp_path)],
-                          capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [sys.executable, "-m", "generators.reaching", "--height", "1.4", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+        check=False,
+    )
     assert done.returncode == 2 and "outside the policy's training distribution" in done.stderr
     assert "Traceback" not in done.stderr and time.perf_counter() - started < 2.0
     assert _files(tmp_path) == []
@@ -76,19 +83,35 @@ def test_a_kept_poor_dataset_says_so_in_its_manifest_and_first_card_lines(kept):
 def test_the_manifests_quality_is_the_datas(kept):
     recorded = kept.manifest.variation.quality
     measured = tracking_quality(kept.episodes)
-    assert recorded.mean_error_cm == measured["mean_error_cm"] and recorded.p95_error_cm == measured["p95_error_cm"]
+    assert (
+        recorded.mean_error_cm == measured["mean_error_cm"]
+        and recorded.p95_error_cm == measured["p95_error_cm"]
+    )
 
 
 @pytest.mark.parametrize(
     ("edit", "message"),
     [
-        (lambda t: re.sub(r"## Quality.*?## How it was made", "## How it was made", t, flags=re.DOTALL),
-         "missing section '## Quality'"),
-        (lambda t: t.replace("**Below the quality thresholds: published on request (`--keep-poor-quality`).**",
-                             "Meets the quality thresholds."), "quality verdict"),
+        (
+            lambda t: re.sub(r"## Quality.*?## How it was made", "## How it was made", t, flags=re.DOTALL),
+            "missing section '## Quality'",
+        ),
+        (
+            lambda t: t.replace(
+                "**Below the quality thresholds: published on request (`--keep-poor-quality`).**",
+                "Meets the quality thresholds.",
+            ),
+            "quality verdict",
+        ),
         (lambda t: re.sub(r"> \*\*Warning.*?\n\n", "", t, flags=re.DOTALL), "warning at the top"),
-        (lambda t: re.sub(r"\| mean fingertip-to-point distance \| [0-9.]+ cm",
-                          "| mean fingertip-to-point distance | 0.100 cm", t), "section '## Quality'"),
+        (
+            lambda t: re.sub(
+                r"\| mean fingertip-to-point distance \| [0-9.]+ cm",
+                "| mean fingertip-to-point distance | 0.100 cm",
+                t,
+            ),
+            "section '## Quality'",
+        ),
     ],
 )
 def test_card_review_fails_a_card_whose_quality_was_removed_or_edited(kept, tmp_path, edit, message):
@@ -103,7 +126,22 @@ def test_card_review_fails_a_card_whose_quality_was_removed_or_edited(kept, tmp_
 @pytest.mark.slow
 def test_a_barely_trained_policy_is_refused_after_its_rollout(tmp_path):
     out = tmp_path / "root"
-    done = subprocess.run([sys.executable, "-m", "generators.reaching", "--train-steps", "500", "--reps", "1",
-                           "--out", str(out)], capture_output=True, text=True, check=False, cwd=tmp_path)
+    done = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "generators.reaching",
+            "--train-steps",
+            "500",
+            "--reps",
+            "1",
+            "--out",
+            str(out),
+        ],
+        capture_output=True,
+        text=True,
+        check=False,
+        cwd=tmp_path,
+    )
     assert done.returncode == 2 and "mean tracking error" in done.stderr, done.stderr[-2000:]
     assert not (out / "reaching-circle8-h0.90").exists()

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import motionsets
-from generators.reaching import main
 from generators.policy_io import BUNDLED_POLICY
+from generators.reaching import main
 from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS, SYNTHETIC_CHANNELS
 from schemas.task import ReachingTask
 
@@ -58,7 +58,9 @@ def test_same_seed_rebuilds_identical_arrays(built, tmp_path):
     b = motionsets.load("reaching-circle8-h0.90", root=tmp_path)
     for meta in a.manifest.episodes:
         for channel in ("shoulder_flexion_deg", "elbow_flexion_deg", "action"):
-            np.testing.assert_array_equal(a.episode(meta.episode_id)[channel], b.episode(meta.episode_id)[channel])
+            np.testing.assert_array_equal(
+                a.episode(meta.episode_id)[channel], b.episode(meta.episode_id)[channel]
+            )
 
 
 @pytest.mark.parametrize(
@@ -78,8 +80,13 @@ def test_bad_input_exits_nonzero_and_writes_nothing(tmp_path, capsys, args, mess
 
 def _run_cli(*args, env=None):
     started = time.perf_counter()
-    done = subprocess.run([sys.executable, "-m", "generators.reaching", *args], capture_output=True, text=True,
-                          check=False, env=env)
+    done = subprocess.run(
+        [sys.executable, "-m", "generators.reaching", *args],
+        capture_output=True,
+        text=True,
+        check=False,
+        env=env,
+    )
     return done, time.perf_counter() - started
 
 
@@ -105,8 +112,13 @@ def test_user_mistakes_exit_2_fast_with_one_message_and_no_traceback(tmp_path, a
 
 def test_the_stated_reachable_heights_are_the_accepted_ones(tmp_path):
     done, _ = _run_cli("--height", "1.3", "--out", str(tmp_path))
-    stated = [tuple(float(x) for x in part.split(" m to ")) for part in
-              done.stderr.split("Reachable desk heights for this layout and arm: ")[1].strip().rstrip("m").split(" m, or ")]
+    stated = [
+        tuple(float(x) for x in part.split(" m to "))
+        for part in done.stderr.split("Reachable desk heights for this layout and arm: ")[1]
+        .strip()
+        .rstrip("m")
+        .split(" m, or ")
+    ]
     assert not any(lo <= 1.3 <= hi for lo, hi in stated), stated
     for lo, hi in stated:  # every end of a stated interval is accepted, a millimetre beyond it is not
         for height in (lo, hi):
@@ -168,5 +180,7 @@ def test_existing_version_is_refused(built, capsys):
 
 
 def test_module_entry_point_help():
-    done = subprocess.run([sys.executable, "-m", "generators.reaching", "--help"], capture_output=True, text=True, check=False)
+    done = subprocess.run(
+        [sys.executable, "-m", "generators.reaching", "--help"], capture_output=True, text=True, check=False
+    )
     assert done.returncode == 0 and "--height" in done.stdout

@@ -48,7 +48,11 @@ def test_unknown_layout_says_what_is_allowed(tmp_path):
     with pytest.raises(LayoutError, match="circle8"):
         resolve_layout("triangle")
     bad = tmp_path / "bad.json"
-    bad.write_text(json.dumps({"name": "bad", "targets": [{"id": 1, "offset_m": [0, 0, 0]}, {"id": 1, "offset_m": [1, 0, 0]}]}))
+    bad.write_text(
+        json.dumps(
+            {"name": "bad", "targets": [{"id": 1, "offset_m": [0, 0, 0]}, {"id": 1, "offset_m": [1, 0, 0]}]}
+        )
+    )
     with pytest.raises(LayoutError, match="unique"):
         resolve_layout(bad)
 
@@ -72,7 +76,7 @@ def test_schedule_is_centre_out_centre_with_phases():
     np.testing.assert_allclose(s.point_pos_m[0], centre)
     np.testing.assert_allclose(s.point_pos_m[-1], centre)
     out_end = 50 + 100 - 1
-    np.testing.assert_allclose(s.point_pos_m[out_end], centre + [0.25, 0, 0], atol=1e-12)
+    np.testing.assert_allclose(s.point_pos_m[out_end], centre + np.array([0.25, 0, 0]), atol=1e-12)
     assert list(np.unique(s.phase[:270])) == sorted([PHASE_PAUSE, PHASE_OUT, PHASE_HOLD, PHASE_BACK])
     assert set(s.target_id[s.phase == PHASE_PAUSE]) == {0}
     # straight path: every point lies on the centre-target segment

@@ -39,8 +39,13 @@ def real_dirs() -> tuple[Path, Path]:
 
 def _inputs(angles_dir: Path, markers_dir: Path) -> TwinInputs:
     reaches, _, name = read_measured_reaches(markers_dir)
-    return TwinInputs(subjects=read_subjects(angles_dir), reaches=reaches, markers_name=name,
-                      real_episodes=import_ue_adl(angles_dir).episodes, real_dataset="ue-adl@test")
+    return TwinInputs(
+        subjects=read_subjects(angles_dir),
+        reaches=reaches,
+        markers_name=name,
+        real_episodes=import_ue_adl(angles_dir).episodes,
+        real_dataset="ue-adl@test",
+    )
 
 
 @pytest.fixture(scope="module")
@@ -103,13 +108,17 @@ def test_the_twin_takes_its_arm_from_its_subject_and_the_rest_from_the_others(in
     start = np.array(plan.start_m)
     assert start == pytest.approx(np.array(sources.start.start_fraction_of_arm) * arm.reach_m, abs=1e-3)
     assert arm.shoulder_height_m == pytest.approx(TABLE_HEIGHT_M - start[2], abs=1e-3)
-    assert (plan.layout.centre_forward_m, plan.layout.centre_left_m) == pytest.approx((start[0], start[1]), abs=1e-4)
+    assert (plan.layout.centre_forward_m, plan.layout.centre_left_m) == pytest.approx(
+        (start[0], start[1]), abs=1e-4
+    )
     for task, target_id in TASK_TARGETS.items():
         target = np.array(plan.targets_m[task])
         assert target[2] == pytest.approx(start[2])  # on the table
         src = sources.tasks[task]
         wanted = src.target_reach_fraction_of_arm * arm.reach_m
-        assert np.linalg.norm(target) == pytest.approx(min(wanted, TWIN_REACH_FRACTION * arm.reach_m), abs=1e-3)
+        assert np.linalg.norm(target) == pytest.approx(
+            min(wanted, TWIN_REACH_FRACTION * arm.reach_m), abs=1e-3
+        )
         assert np.degrees(np.arctan2(target[1], target[0])) == pytest.approx(src.target_heading_deg, abs=0.01)
         assert plan.timings[task].out_s == pytest.approx(src.movement_time_s, abs=0.005)
         offset = next(t for t in plan.layout.targets if t.id == target_id).offset_m
@@ -129,7 +138,10 @@ def test_repetitions_are_drawn_reproducibly_around_the_nominal_twin(inputs):
     assert all(abs(r.start_offset_m[0]) < 4 * sd[0] for r in reps)
     assert all(r.path_residual_of and not r.path_residual_of.startswith(SUBJECT) for r in reps)
     # the first repetitions do not depend on how many are drawn
-    assert plan_from_inputs(inputs, SUBJECT, TwinsConfig(reps=2, seed=1)).repetitions["reach_forward"] == reps[:2]
+    assert (
+        plan_from_inputs(inputs, SUBJECT, TwinsConfig(reps=2, seed=1)).repetitions["reach_forward"]
+        == reps[:2]
+    )
 
 
 def test_no_variability_gives_identical_repetitions_and_noise_reproducible_ones(inputs, policy):
@@ -146,8 +158,18 @@ def test_no_variability_gives_identical_repetitions_and_noise_reproducible_ones(
 
 def test_twin_dataset_records_what_it_takes_from_where(real_dirs, tmp_path):
     angles_dir, markers_dir = real_dirs
-    argv = ["--real-dir", str(angles_dir), "--markers-dir", str(markers_dir), "--subjects", OTHER, "--reps", "2",
-            "--out", str(tmp_path)]
+    argv = [
+        "--real-dir",
+        str(angles_dir),
+        "--markers-dir",
+        str(markers_dir),
+        "--subjects",
+        OTHER,
+        "--reps",
+        "2",
+        "--out",
+        str(tmp_path),
+    ]
     assert main(argv) == 0
     twin = motionsets.load(twin_id(OTHER), root=tmp_path)
     variation = twin.manifest.variation

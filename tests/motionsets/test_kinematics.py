@@ -50,7 +50,7 @@ def test_sparc_of_minimum_jerk_is_duration_independent_and_beats_two_submovement
     assert one == pytest.approx([-1.40] * 3, abs=0.01)
     # two minimum-jerk sub-movements in a row (a stop half way) are less smooth
     half = k.minimum_jerk([0, 0, 0], [0.15, 0, 0], 100)
-    two = np.concatenate([half, half[1:] + [0.15, 0, 0]])
+    two = np.concatenate([half, half[1:] + np.array([0.15, 0, 0])])
     assert k.sparc(k.speed(two, 100.0), 100.0) < one[0] - 0.3
 
 

@@ -9,8 +9,14 @@ from schemas import ArtifactValidationError, dump_json
 from schemas.benchmark import BenchmarkResult, Metric, read_benchmark_result, upgrade_v1
 
 COMMITTED = sorted((Path(__file__).resolve().parents[3] / "leaderboard" / "results").glob("*.json"))
-BASE = {"model": "ridge", "scenario": "human-avg", "train_data": [{"dataset_id": "ue-adl", "version": "0.0.0"}],
-        "seeds": [0, 1], "created_utc": "2026-01-01T00:00:00Z", "duration_s": 1.0}
+BASE = {
+    "model": "ridge",
+    "scenario": "human-avg",
+    "train_data": [{"dataset_id": "ue-adl", "version": "0.0.0"}],
+    "seeds": [0, 1],
+    "created_utc": "2026-01-01T00:00:00Z",
+    "duration_s": 1.0,
+}
 
 
 def _flat_numbers(record: BenchmarkResult) -> dict[str, float]:
@@ -38,8 +44,13 @@ def test_committed_records_exist():
 
 
 def test_a_record_round_trips_and_refuses_non_finite_values(tmp_path):
-    metric = {"mean": 5.0, "std_subjects": 1.0, "std_seeds": 0.1, "per_subject": {"S1": 4.0, "S2": 6.0},
-              "cross_subject": {"S1": {"S2": 6.0}}}
+    metric = {
+        "mean": 5.0,
+        "std_subjects": 1.0,
+        "std_seeds": 0.1,
+        "per_subject": {"S1": 4.0, "S2": 6.0},
+        "cross_subject": {"S1": {"S2": 6.0}},
+    }
     record = BenchmarkResult(**BASE, metrics={"elbow_rmse_deg": metric})
     path = tmp_path / "r.json"
     path.write_text(dump_json(record))
@@ -54,14 +65,25 @@ def test_a_record_round_trips_and_refuses_non_finite_values(tmp_path):
 
 
 def test_upgrade_gathers_the_flat_keys_of_one_metric():
-    flat = {"elbow_rmse_deg": 5.0, "elbow_rmse_deg_std_subjects": 1.0, "elbow_rmse_deg_std_seeds": 0.2,
-            "elbow_rmse_deg@S1": 4.0, "elbow_rmse_deg@S2": 6.0, "elbow_rmse_deg@S1>S2": 6.0,
-            "elbow_flexion_r": 0.9, "n_folds": 2.0}
+    flat = {
+        "elbow_rmse_deg": 5.0,
+        "elbow_rmse_deg_std_subjects": 1.0,
+        "elbow_rmse_deg_std_seeds": 0.2,
+        "elbow_rmse_deg@S1": 4.0,
+        "elbow_rmse_deg@S2": 6.0,
+        "elbow_rmse_deg@S1>S2": 6.0,
+        "elbow_flexion_r": 0.9,
+        "n_folds": 2.0,
+    }
     up = upgrade_v1({**BASE, "schema_version": "1.0", "metrics": flat})
     record = BenchmarkResult.model_validate(up)
-    assert record.metrics["elbow_rmse_deg"] == Metric(mean=5.0, std_subjects=1.0, std_seeds=0.2,
-                                                      per_subject={"S1": 4.0, "S2": 6.0},
-                                                      cross_subject={"S1": {"S2": 6.0}})
+    assert record.metrics["elbow_rmse_deg"] == Metric(
+        mean=5.0,
+        std_subjects=1.0,
+        std_seeds=0.2,
+        per_subject={"S1": 4.0, "S2": 6.0},
+        cross_subject={"S1": {"S2": 6.0}},
+    )
     assert record.metrics["elbow_flexion_r"] == Metric(mean=0.9, std_subjects=0.0, std_seeds=0.0)
     assert set(record.metrics) == {"elbow_rmse_deg", "elbow_flexion_r"}
 

@@ -13,8 +13,14 @@ from motionsets.bench.scenarios import folds
 
 def test_code_files_cover_the_modules_results_depend_on():
     names = set(code_files())
-    for name in ("motionsets/conventions.py", "motionsets/channels.py", "motionsets/dataset.py",
-                 "motionsets/kinematics.py", "motionsets/bench/runner.py", "motionsets/bench/leaderboard.py"):
+    for name in (
+        "motionsets/conventions.py",
+        "motionsets/channels.py",
+        "motionsets/dataset.py",
+        "motionsets/kinematics.py",
+        "motionsets/bench/runner.py",
+        "motionsets/bench/leaderboard.py",
+    ):
         assert name in names, name
     package = code_files(("motionsets.real",))
     assert package and set(package) <= names  # every file of the importers' package, however it is split
