@@ -12,7 +12,6 @@ it (``BenchData.twins_command``), which the user runs (``motionsets`` never impo
 
 from __future__ import annotations
 
-import shlex
 from collections import defaultdict
 from collections.abc import Sequence
 from pathlib import Path
@@ -24,6 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field
 import motionsets
 from motionsets.bench.scenarios import CIRCLE8_ID, REAL_TASKS, BenchData, Segments, twin_id
 from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS, TIME
+from motionsets.commands import command_line
 from motionsets.conventions import SIM_CONVENTION, UE_ADL_CONVENTION, ue_adl_to_sim
 from motionsets.episode import Episode
 from motionsets.ids import parse_version
@@ -248,7 +248,7 @@ def load_bench_data(
     notes: list[str] = []
     real, ref, segs, sha, folder = _real(real_dir, versions.real, notes)
     # the generator reads the store's ue-adl itself when there is one, else the folder the data came from
-    command = "python -m generators.twins" + (f" --real-dir {shlex.quote(str(folder))}" if folder else "")
+    command = command_line("generators.twins", {"--real-dir": str(folder) if folder else None})
     data = BenchData(
         real=real,
         real_ref=ref,
