@@ -17,8 +17,16 @@ from schemas import ChannelSpec
 ANGLE_CONVENTION = "motionsets-arm-v1"
 #: Name of the convention of the UE_ADLdatabase's angle files, as estimated by ``motionsets.conventions``.
 UE_ADL_CONVENTION = "ue-adl-v1"
+#: The UE_ADLdatabase's convention as fitted against its marker recordings (``motionsets.conventions``): each
+#: angle relative to the subject's static calibration posture, the humerus relative to the acromion cluster.
+UE_ADL_V2_CONVENTION = "ue-adl-v2"
 #: Convention of the position channels.
 POSITION_CONVENTION = "shoulder-centred thorax frame: x forward, y left, z up (m)"
+#: Convention of measured landmark positions (``ue-adl-markers``): the subject's thorax frame, origin at the
+#: shoulder centre at rest before the movement, so that the shoulder centre's own motion is visible.
+RESTING_SHOULDER_POSITION_CONVENTION = (
+    "thorax frame: x forward, y left, z up (m), origin: the shoulder centre at rest before the movement"
+)
 
 TIME = "time_s"
 SHOULDER_FLEXION = "shoulder_flexion_deg"
@@ -33,6 +41,17 @@ POINT_POS = "point_pos_m"
 TARGET_ID = "target_id"
 PHASE = "phase"
 ACTION = "action"
+#: Measured landmark trajectories (real marker data): joint centres and the index fingertip marker.
+SHOULDER_CENTRE_POS = "shoulder_centre_pos_m"
+ELBOW_CENTRE_POS = "elbow_centre_pos_m"
+WRIST_CENTRE_POS = "wrist_centre_pos_m"
+INDEX_FINGERTIP_POS = "index_fingertip_pos_m"
+#: The UE_ADLdatabase's scapula angles ('Scap_X', 'Scap_Y', 'Scap_Z'): the acromion cluster relative to its
+#: static-trial orientation; ``ue-adl-v2`` needs them to place the humerus in the thorax.
+SCAPULA_X = "scapula_x_deg"
+SCAPULA_Y = "scapula_y_deg"
+SCAPULA_Z = "scapula_z_deg"
+SCAPULA_CHANNELS: tuple[str, ...] = (SCAPULA_X, SCAPULA_Y, SCAPULA_Z)
 
 #: Benchmark inputs: the shoulder's 3 angles.
 SHOULDER_CHANNELS: tuple[str, ...] = (SHOULDER_FLEXION, SHOULDER_ABDUCTION, SHOULDER_ROTATION)
@@ -42,7 +61,14 @@ WRIST_CHANNELS: tuple[str, ...] = (WRIST_FLEXION, WRIST_DEVIATION)
 #: The 7 joint angles, proximal to distal.
 JOINT_ANGLE_CHANNELS: tuple[str, ...] = SHOULDER_CHANNELS + ELBOW_CHANNELS + WRIST_CHANNELS
 #: Channels every dataset (synthetic or real) has.
-COMMON_CHANNELS: tuple[str, ...] = (TIME,) + JOINT_ANGLE_CHANNELS
+COMMON_CHANNELS: tuple[str, ...] = (TIME, *JOINT_ANGLE_CHANNELS)
+#: Landmark trajectories of the ``ue-adl-markers`` dataset, proximal to distal.
+LANDMARK_POSITION_CHANNELS: tuple[str, ...] = (
+    SHOULDER_CENTRE_POS,
+    ELBOW_CENTRE_POS,
+    WRIST_CENTRE_POS,
+    INDEX_FINGERTIP_POS,
+)
 #: Channels synthetic data adds.
 SYNTHETIC_EXTRA_CHANNELS: tuple[str, ...] = (FINGERTIP_POS, POINT_POS, TARGET_ID, PHASE, ACTION)
 SYNTHETIC_CHANNELS: tuple[str, ...] = COMMON_CHANNELS + SYNTHETIC_EXTRA_CHANNELS
@@ -87,6 +113,24 @@ STANDARD_CHANNELS: dict[str, ChannelSpec] = {
             shape=[3],
             description="position of the moving point the arm tracks",
             convention=POSITION_CONVENTION,
+        ),
+        *(
+            ChannelSpec(
+                name=name,
+                unit="m",
+                shape=[3],
+                description=what,
+                convention=RESTING_SHOULDER_POSITION_CONVENTION,
+            )
+            for name, what in (
+                (SHOULDER_CENTRE_POS, "glenohumeral joint centre (functional, SCoRE), measured"),
+                (ELBOW_CENTRE_POS, "elbow joint centre (midpoint of the humeral epicondyles), measured"),
+                (
+                    WRIST_CENTRE_POS,
+                    "wrist joint centre (midpoint of the radial and ulnar styloids), measured",
+                ),
+                (INDEX_FINGERTIP_POS, "tip of the index finger (marker), measured"),
+            )
         ),
         ChannelSpec(name=TARGET_ID, unit="1", dtype="int64", description="target being reached, 0 = centre"),
         ChannelSpec(

@@ -4,20 +4,28 @@ against those markers: two artifacts written by ``python -m motionsets.real.mark
 Frame of every position: the subject's thorax frame (x forward, y left, z up, metres), origin at the
 glenohumeral centre at rest before the movement's onset (``motionsets.real.markers.frames``).
 
-Version history of :class:`ReachGeometry` and :class:`MarkerCheckReport`:
+Version history of :class:`ReachGeometry`:
 
 - 1.0: the first version.
+
+Version history of :class:`MarkerCheckReport`:
+
+- 1.0: the first version (``ue-adl-v1`` forward kinematics and elbow flexion per subject).
+- 1.1: ``SubjectCheck.convention_fit`` (``ue-adl-v2``: its rotation sequences against the clusters and its
+  forward kinematics, leave-subject-out, with each reference geometry), ``fk_variants``, ``fit_method``,
+  ``population_reference``.
 """
 
 from __future__ import annotations
 
-from typing import ClassVar, Literal
+from typing import Any, ClassVar, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from schemas._base import Artifact
+from schemas._base import SCHEMA_VERSION_PATTERN, Artifact
 
 __all__ = [
+    "ConventionCheck",
     "ElbowFlexionCheck",
     "ForwardKinematicsCheck",
     "GlenohumeralInfo",
@@ -31,8 +39,10 @@ __all__ = [
     "TrialReachGeometry",
 ]
 
-#: Both artifacts' format version (``Artifact``'s default field value is the same 1.0).
+#: :class:`ReachGeometry`'s format version (``Artifact``'s default field value is the same 1.0).
 REACH_GEOMETRY_SCHEMA_VERSION = "1.0"
+#: :class:`MarkerCheckReport`'s format version.
+MARKER_CHECK_SCHEMA_VERSION = "1.1"
 
 Vector3 = tuple[float, float, float]
 _STRICT = ConfigDict(extra="forbid")
@@ -205,6 +215,32 @@ class ForwardKinematicsCheck(BaseModel):
     fingertip_cm: float
 
 
+class ConventionCheck(BaseModel):
+    """A fitted convention (``ue-adl-v2``) checked on one subject: its rotation sequences against the rigid
+    clusters, and forward kinematics of the files' angles with each reference geometry
+    (:attr:`MarkerCheckReport.fk_variants`), fitted on the other subjects or measured from this one's markers,
+    never from its angle files."""
+
+    model_config = _STRICT
+
+    convention: str
+    lab_faces_other_way: bool = Field(
+        description="the subject faces the laboratory's -Y: the files' rotations about horizontal laboratory axes "
+        "and their pronation have the other sign (handled through the subject's thorax frame)"
+    )
+    scapula_rotation_error_deg: float = Field(
+        description="median angle between the files' scapula rotation and the acromion cluster's, since the "
+        "static trial"
+    )
+    humerus_rotation_error_deg: float = Field(
+        description="median angle between scapula x shoulder rotation of the files and the upper-arm cluster's"
+    )
+    reference: dict[str, Any] = Field(description="the subject's reference geometry from its markers")
+    forward_kinematics: dict[str, ForwardKinematicsCheck] = Field(
+        description="variant (MarkerCheckReport.fk_variants) -> medians over frames"
+    )
+
+
 class SubjectCheck(BaseModel):
     model_config = _STRICT
 
@@ -217,14 +253,21 @@ class SubjectCheck(BaseModel):
         description="median (file's first frame - our 3 % onset), frames: how the lab's cut differs from ours"
     )
     elbow_flexion: ElbowFlexionCheck
-    forward_kinematics: ForwardKinematicsCheck
+    forward_kinematics: ForwardKinematicsCheck = Field(description="of the --convention given (ue-adl-v1)")
+    convention_fit: ConventionCheck | None = Field(default=None, description="ue-adl-v2, fitted")
 
 
 class MarkerCheckReport(Artifact):
     """``python -m motionsets.real.markers check``: the angle files checked against the markers, per subject
     and as medians over subjects."""
 
-    SCHEMA_VERSION: ClassVar[str] = REACH_GEOMETRY_SCHEMA_VERSION
+    SCHEMA_VERSION: ClassVar[str] = MARKER_CHECK_SCHEMA_VERSION
+
+    schema_version: str = Field(
+        default=MARKER_CHECK_SCHEMA_VERSION,
+        pattern=SCHEMA_VERSION_PATTERN,
+        description="Format version of this artifact, MAJOR.MINOR. A reader refuses another major.",
+    )
 
     markers_dir: str
     angles_dir: str
@@ -232,3 +275,10 @@ class MarkerCheckReport(Artifact):
     median: dict[str, float] = Field(description="metric -> median over subjects")
     reach_geometry: ReachGeometry
     problems: list[str] = Field(default_factory=list)
+    fit_method: str = Field(default="", description="how ue-adl-v2 was fitted and evaluated")
+    fk_variants: dict[str, str] = Field(
+        default_factory=dict, description="forward-kinematics variant -> what geometry it uses"
+    )
+    population_reference: dict[str, Any] | None = Field(
+        default=None, description="ue-adl-v2 reference geometry: mean over this run's subjects"
+    )

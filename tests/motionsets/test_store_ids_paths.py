@@ -97,8 +97,9 @@ def test_a_folder_name_in_the_working_directory_is_a_path(make_dataset, monkeypa
     assert motionsets.load("1.0.0").path == Path("1.0.0")
 
 
-def test_a_local_build_that_differs_from_the_shipped_release_of_its_name_is_said(make_dataset, tiny_episodes,
-                                                                                 monkeypatch, tmp_path):
+def test_a_local_build_that_differs_from_the_shipped_release_of_its_name_is_said(
+    make_dataset, tiny_episodes, monkeypatch, tmp_path
+):
     import warnings
 
     shipped = tmp_path / "releases"

@@ -14,7 +14,11 @@ One concern per module, in the order the data flow through them:
 | :mod:`.subject` | one subject from files to landmarks in its thorax frame |
 | :mod:`.geometry` | measured reach geometry (:class:`schemas.reach_geometry.ReachGeometry`) |
 | :mod:`.angles`, :mod:`.kinematics` | elbow flexion from landmarks; alignment with the angle files; forward kinematics |
-| :mod:`.check`, :mod:`.cli` | ``python -m motionsets.real.markers check|geometry`` |
+| :mod:`.reference` | the geometry ``ue-adl-v2`` leaves to the subject, measured from its markers |
+| :mod:`.convention_check` | ``ue-adl-v2`` against the markers, leave-subject-out |
+| :mod:`.check` | the check of the angle files (``ue-adl-v1`` and ``ue-adl-v2``) as a JSON report |
+| :mod:`.dataset`, :mod:`.publish` | the ``ue-adl-markers`` Real dataset: landmarks whole and aligned, measured angles |
+| :mod:`.cli` | ``python -m motionsets.real.markers check|geometry|publish|reference`` |
 
 The Nexus CSV reader itself is :mod:`motionsets.real.vicon`. Submodules are imported on use.
 """

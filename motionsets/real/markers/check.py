@@ -6,9 +6,12 @@ finger velocity with the marker fingertip speed), the elbow flexion from the lan
 (r, sign, slope, offset, RMSE; and the offset left once the file's zero is taken as the subject's static
 posture), and the median distance between forward kinematics of the file's angles (converted from
 ``--convention``, with the subject's landmark segment lengths) and the measured elbow, wrist and fingertip
-relative to the shoulder centre. Medians over subjects close the report; the measured reach geometry
-(:mod:`.geometry`) is part of it. Nothing is fitted to the angle files: every subject is processed from its own
-marker files only, so the command runs unchanged on subjects this project never saw.
+relative to the shoulder centre. Then ``convention_fit``: ``ue-adl-v2`` on the same frames, leave-subject-out
+(:mod:`.convention_check`: its rotation sequences against the clusters, its forward kinematics with each
+reference geometry). Medians over subjects close the report; the measured reach geometry (:mod:`.geometry`) is
+part of it. Nothing is fitted to a subject's angle files: every subject's geometry comes from its own marker
+files, the population's from the other subjects of the run, so the command runs unchanged on subjects this
+project never saw.
 """
 
 from __future__ import annotations
@@ -19,11 +22,18 @@ from pathlib import Path
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
 
-from motionsets.conventions import UE_ADL_CONVENTION
+from motionsets.conventions import UE_ADL_CONVENTION, UE_ADL_V2_REFERENCE, mean_reference
 from motionsets.paths import ue_adl_dir
 from motionsets.real.errors import ImportProblem, RealDataImportError
 from motionsets.real.markers.angles import MIN_ALIGNMENT_R, align_to_angle_file, elbow_flexion_deg, pearson_r
 from motionsets.real.markers.clusters import FINGERTIP, static_landmarks
+from motionsets.real.markers.convention_check import (
+    FIT_METHOD,
+    FK_VARIANTS,
+    AlignedTrial,
+    check_convention,
+    population_references,
+)
 from motionsets.real.markers.files import find_subject_files, ue_adl_markers_dir
 from motionsets.real.markers.geometry import reach_geometry
 from motionsets.real.markers.kinematics import forward_kinematics_m
@@ -78,13 +88,15 @@ def check_subject(
     subjects: Mapping[str, SubjectInfo],
     convention: str,
     problems: list[ImportProblem],
-) -> SubjectCheck | None:
-    """The check of one subject (None when none of its trials could be matched with an angle file)."""
+) -> tuple[SubjectCheck | None, list[AlignedTrial]]:
+    """The check of one subject (None when none of its trials could be matched with an angle file), and its
+    trials aligned with their angle files."""
     lengths = rec.segment_lengths_m()
     static_flexion = float(
         elbow_flexion_deg({k: v[None] for k, v in static_landmarks(rec.calibration).items()})[0]
     )
     ours, theirs, alignment_r, lags = [], [], [], []
+    aligned: list[AlignedTrial] = []
     fk_dist: dict[str, list[np.ndarray]] = {p: [] for p in _FK_POINTS}
     for t in rec.trials:
         f = t.file
@@ -113,6 +125,7 @@ def check_subject(
             )
             continue
         alignment_r.append(r)
+        aligned.append(AlignedTrial(trial=t, channels=episode.channels, start=start))
         if t.bounds is not None:
             lags.append(start - t.bounds.onset)
         ours.append(elbow_flexion_deg(lm))
@@ -123,7 +136,7 @@ def check_subject(
         for p in _FK_POINTS:
             fk_dist[p].append(np.linalg.norm(fk[p] - (lm[p] - lm[GH_LANDMARK]), axis=1))
     if not ours:
-        return None
+        return None, aligned
     x, y = np.concatenate(ours), np.concatenate(theirs)
     slope = float(np.polyfit(x, y, 1)[0])
     offset = float(np.median(y - x))
@@ -148,13 +161,16 @@ def check_subject(
         wrist_cm=_r(100 * np.median(np.concatenate(fk_dist["wrist_centre"])), 2),
         fingertip_cm=_r(100 * np.median(np.concatenate(fk_dist[FINGERTIP])), 2),
     )
-    return SubjectCheck(
-        subject=rec.subject,
-        n_trials_aligned=len(ours),
-        alignment_median_r=_r(np.median(alignment_r)),
-        alignment_lag_vs_onset_frames=float(np.median(lags)) if lags else 0.0,
-        elbow_flexion=elbow,
-        forward_kinematics=fk_check,
+    return (
+        SubjectCheck(
+            subject=rec.subject,
+            n_trials_aligned=len(ours),
+            alignment_median_r=_r(np.median(alignment_r)),
+            alignment_lag_vs_onset_frames=float(np.median(lags)) if lags else 0.0,
+            elbow_flexion=elbow,
+            forward_kinematics=fk_check,
+        ),
+        aligned,
     )
 
 
@@ -175,8 +191,20 @@ def _medians(checks: list[SubjectCheck]) -> dict[str, float]:
         rows["fk_elbow_cm"] = [f.elbow_cm for f in fks]
         rows["fk_wrist_cm"] = [f.wrist_cm for f in fks]
         rows["fk_fingertip_cm"] = [f.fingertip_cm for f in fks]
+    for c in checks:
+        if c.convention_fit is None:
+            continue
+        rows.setdefault("v2_scapula_rotation_error_deg", []).append(
+            c.convention_fit.scapula_rotation_error_deg
+        )
+        rows.setdefault("v2_humerus_rotation_error_deg", []).append(
+            c.convention_fit.humerus_rotation_error_deg
+        )
+        for variant, f in c.convention_fit.forward_kinematics.items():
+            for point in ("elbow", "wrist", "fingertip"):
+                rows.setdefault(f"fk_v2_{variant}_{point}_cm", []).append(getattr(f, f"{point}_cm"))
     rows["elbow_flexion_r_min"] = rows["elbow_flexion_r"]
-    out = {k: _r(np.median(v)) for k, v in rows.items()}
+    out = {k: _r(np.nanmedian(v)) for k, v in rows.items()}
     out["elbow_flexion_r_min"] = _r(min(rows["elbow_flexion_r"]))
     return out
 
@@ -221,15 +249,24 @@ def run(config: CheckConfig) -> MarkerCheckReport:
     recordings, problems = load_recordings(markers_dir)
     subjects = read_subjects(angles_dir, problems)
     angle_files = {p.name: p for p in trial_files(angles_dir)}
-    checks = []
-    for rec in recordings:
-        c = check_subject(rec, angle_files, subjects, config.convention, problems)
-        if c is not None:
-            checks.append(c)
+    results = [
+        (rec, *check_subject(rec, angle_files, subjects, config.convention, problems)) for rec in recordings
+    ]
     table = {
         s: {"upper_arm_m": info.upper_arm_m("right"), "forearm_m": info.forearm_m("right")}
         for s, info in subjects.items()
     }
+    own = population_references(recordings)
+    checks = []
+    for rec, c, aligned in results:
+        if c is None:
+            continue
+        rest = [ref for name, ref in own.items() if name != rec.subject]
+        others = mean_reference(rest) if rest else UE_ADL_V2_REFERENCE
+        info = subjects.get(rec.subject)
+        lengths = None if info is None else {**table[rec.subject], "hand_m": info.hand_m}
+        fit = check_convention(rec, aligned, own[rec.subject], others, lengths)
+        checks.append(c.model_copy(update={"convention_fit": fit}))
     geometry = reach_geometry(recordings, markers_dir.name, table, [str(p) for p in problems])
     report = MarkerCheckReport(
         markers_dir=str(markers_dir),
@@ -238,6 +275,9 @@ def run(config: CheckConfig) -> MarkerCheckReport:
         median=_medians(checks),
         reach_geometry=geometry,
         problems=[str(p) for p in problems],
+        fit_method=FIT_METHOD,
+        fk_variants=FK_VARIANTS,
+        population_reference=mean_reference(list(own.values())).as_dict() if own else None,
     )
     out = Path(config.out)
     out.parent.mkdir(parents=True, exist_ok=True)
@@ -278,15 +318,23 @@ def format_check_table(report: MarkerCheckReport) -> str:
     """A text table of the check per subject, and the medians over subjects."""
     head = (
         f"{'subject':8} {'align r':>7} {'elbow r':>7} {'sign':>4} {'offset':>7} {'off-static':>10} "
-        f"{'rmse-off':>8} {'FK elbow cm':>11} {'wrist':>6} {'tip':>6}"
+        f"{'rmse-off':>8} {'FK elbow cm':>11} {'wrist':>6} {'tip':>6} | v2 elbow/wrist/tip cm: "
+        f"{'population':>16} {'static':>16} {'subject':>16}"
     )
     lines = [head, "-" * len(head)]
     for c in report.subjects:
         e, fk = c.elbow_flexion, c.forward_kinematics
+        v2 = c.convention_fit.forward_kinematics if c.convention_fit is not None else {}
+
+        def cells(name: str, v2: dict = v2) -> str:
+            f = v2.get(name)
+            return "-" if f is None else f"{f.elbow_cm:.1f}/{f.wrist_cm:.1f}/{f.fingertip_cm:.1f}"
+
         lines.append(
             f"{c.subject:8} {c.alignment_median_r:7.3f} {e.r:7.4f} {e.sign:4d} {e.offset_deg:7.1f} "
             f"{e.offset_vs_static_deg:10.1f} {e.rmse_after_offset_deg:8.2f} "
-            f"{fk.elbow_cm:11.1f} {fk.wrist_cm:6.1f} {fk.fingertip_cm:6.1f}"
+            f"{fk.elbow_cm:11.1f} {fk.wrist_cm:6.1f} {fk.fingertip_cm:6.1f} |                       "
+            f"{cells('population'):>16} {cells('static'):>16} {cells('subject'):>16}"
         )
     lines.append("median over subjects: " + ", ".join(f"{k} {v:g}" for k, v in report.median.items()))
     return "\n".join(lines)

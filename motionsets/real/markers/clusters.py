@@ -152,7 +152,9 @@ def calibrate(static: Trajectories) -> StaticCalibration:
 @dataclass(frozen=True)
 class LandmarkTrajectories:
     """Landmarks of one trial, laboratory frame (m), shape (T, 3) each, NaN where a cluster could not be fitted
-    or deformed; ``rms_residual_m`` per cluster (T,); ``problems`` name the file and frames of each such run."""
+    or deformed; ``rms_residual_m`` per cluster (T,); ``rotation`` per cluster (T, 3, 3): its rigid rotation
+    since the static trial (laboratory axes, NaN where not trusted); ``problems`` name the file and frames of
+    each such run."""
 
     path: Path
     rate_hz: float
@@ -160,6 +162,7 @@ class LandmarkTrajectories:
     positions_m: dict[str, np.ndarray]
     rms_residual_m: dict[str, np.ndarray]
     problems: tuple[ImportProblem, ...] = ()
+    rotation: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def n_frames(self) -> int:
@@ -191,16 +194,24 @@ def reconstruct_landmarks(
     trial: Trajectories,
     landmarks: Iterable[str] | None = None,
     max_residual_m: float = MAX_CLUSTER_RESIDUAL_M,
+    optional_clusters: Iterable[str] = (),
 ) -> LandmarkTrajectories:
-    """Every landmark of ``calibration`` (or those named) through ``trial``, plus the measured fingertip.
+    """Every landmark of ``calibration`` (or those named) through ``trial``, plus the measured fingertip, and
+    the rotation of each cluster fitted: those that carry a landmark and the ``optional_clusters`` whose
+    markers the trial has (the hand's carries no landmark but orients the wrist).
 
     Raises :class:`MissingMarkersError` (naming the file and every missing marker) when the trial lacks a
     marker of a cluster it needs or the fingertip marker."""
     names = list(calibration.landmark_static_m) if landmarks is None else list(landmarks)
-    clusters = sorted({calibration.landmark_cluster[n] for n in names})
+    needed = sorted({calibration.landmark_cluster[n] for n in names})
     trial.require(
-        [m for c in clusters for m in CLUSTERS[c]] + [FINGERTIP_MARKER], "the landmark reconstruction"
+        [m for c in needed for m in CLUSTERS[c]] + [FINGERTIP_MARKER], "the landmark reconstruction"
     )
+    extra = [
+        c for c in optional_clusters if c not in needed and all(m in trial.positions_m for m in CLUSTERS[c])
+    ]
+    clusters = needed + sorted(extra)
+    rotations: dict[str, np.ndarray] = {}
     positions: dict[str, np.ndarray] = {}
     residuals: dict[str, np.ndarray] = {}
     problems: list[ImportProblem] = []
@@ -209,6 +220,7 @@ def reconstruct_landmarks(
         poses = fit_rigid(calibration.cluster_reference_m[c], markers)
         residuals[c] = poses.rms_residual_m
         bad = ~(poses.rms_residual_m <= max_residual_m)  # NaN (too few markers) counts as bad
+        rotations[c] = np.where(bad[:, None, None], np.nan, poses.rotation)
         for start, stop in _runs(bad):
             if np.isfinite(poses.rms_residual_m[start:stop]).any():
                 culprit = _culprit(calibration.cluster_reference_m[c], markers[start:stop])
@@ -243,6 +255,7 @@ def reconstruct_landmarks(
         positions_m=positions,
         rms_residual_m=residuals,
         problems=tuple(problems),
+        rotation=rotations,
     )
 
 

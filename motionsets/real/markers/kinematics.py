@@ -21,9 +21,19 @@ def forward_kinematics_m(
     upper_arm_m: float,
     forearm_m: float,
     hand_m: float,
+    reference: conventions.UEADLReference | None = None,
+    lab_to_thorax: np.ndarray | None = None,
 ) -> dict[str, np.ndarray]:
     """{"elbow_centre", "wrist_centre", "fingertip"} -> (T, 3) metres relative to the shoulder centre, from the
-    angle channels (deg) in ``convention`` and the segment lengths (missing wrist angles are 0)."""
+    angle channels (deg) in ``convention`` and the segment lengths (missing wrist angles are 0).
+
+    ``ue-adl-v2`` is computed by its own chain (:func:`motionsets.conventions.ue_adl_v2_positions`, with
+    ``reference`` and ``lab_to_thorax``): its forearm has a carrying angle the simulated arm lacks. Other
+    conventions go through the simulator's."""
+    if convention == conventions.UE_ADL_V2_CONVENTION:
+        return conventions.ue_adl_v2_positions(
+            angles_deg, upper_arm_m, forearm_m, hand_m, reference, lab_to_thorax
+        )
     sim = conventions.convert(angles_deg, convention, conventions.SIM_CONVENTION)
     zeros = np.zeros_like(np.asarray(sim["shoulder_flexion_deg"], dtype=float))
     humerus = conventions.humerus_orientation(

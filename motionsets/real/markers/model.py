@@ -11,6 +11,8 @@ __all__ = [
     "ANATOMICAL_MARKERS",
     "CLUSTERS",
     "FINGERTIP_MARKER",
+    "FOREARM_CLUSTER",
+    "HAND_CLUSTER",
     "LANDMARKS",
     "LEFT_SHOULDER_CLUSTER",
     "SHOULDER_CLUSTER",
@@ -27,6 +29,9 @@ CLUSTERS: dict[str, tuple[str, ...]] = {
 }
 SHOULDER_CLUSTER = "shoulder"
 UPPER_ARM_CLUSTER = "upper_arm"
+FOREARM_CLUSTER = "forearm"
+#: Carries no landmark; its rotation gives the hand's orientation (the wrist angles, the fingertip's place).
+HAND_CLUSTER = "hand"
 #: The left acromion cluster: with the right one it gives the subject's left-right axis (static trial).
 LEFT_SHOULDER_CLUSTER: tuple[str, ...] = ("LSHO1", "LSHO2", "LSHO3", "LSHO4")
 #: Tip of the index finger: tracked in every trial, so it is measured, not reconstructed.

@@ -30,6 +30,7 @@ from motionsets.real.markers.frames import (
 from motionsets.real.markers.model import (
     CLUSTERS,
     FINGERTIP_MARKER,
+    HAND_CLUSTER,
     LANDMARKS,
     SHOULDER_CLUSTER,
     UPPER_ARM_CLUSTER,
@@ -52,7 +53,8 @@ _TRIAL_MARKERS: tuple[str, ...] = (
 class TrialLandmarks:
     """One trial's landmarks. ``thorax_m[name]`` (T, 3): thorax frame, metres, relative to ``origin_lab_m``
     (the glenohumeral centre at rest before onset), low-passed at 10 Hz as the database's angle files.
-    ``bounds``: onset / peak / offset of the fingertip speed (None: no movement found)."""
+    ``rotation_thorax[cluster]`` (T, 3, 3): each fitted cluster's rotation since the static trial in thorax
+    axes (not filtered). ``bounds``: onset / peak / offset of the fingertip speed (None: no movement found)."""
 
     file: MarkerTrialFile
     lab: LandmarkTrajectories
@@ -62,6 +64,7 @@ class TrialLandmarks:
     bounds: MovementBounds | None
     reach_heading_deg: float | None
     direction_ok: bool
+    rotation_thorax: dict[str, np.ndarray] = field(default_factory=dict)
 
     @property
     def rate_hz(self) -> float:
@@ -146,7 +149,7 @@ def load_subject(files: SubjectFiles) -> SubjectRecording:
     trials = []
     for (f, trial), (_, speed, bounds) in zip(readable, motion, strict=True):
         try:
-            lab = reconstruct_landmarks(calibration, trial)
+            lab = reconstruct_landmarks(calibration, trial, optional_clusters=(HAND_CLUSTER,))
         except RealDataImportError as err:
             problems.extend(err.problems)
             continue
@@ -187,6 +190,10 @@ def load_subject(files: SubjectFiles) -> SubjectRecording:
                 bounds=bounds,
                 reach_heading_deg=heading,
                 direction_ok=ok,
+                rotation_thorax={
+                    c: np.einsum("ij,tjk,lk->til", frame.rotation, r, frame.rotation)
+                    for c, r in lab.rotation.items()
+                },
             )
         )
     return SubjectRecording(

@@ -6,8 +6,15 @@ from __future__ import annotations
 import re
 from typing import Literal
 
-from motionsets.channels import JOINT_ANGLE_CHANNELS, TIME
-from motionsets.conventions import UE_ADL_CONVENTION
+from motionsets.channels import (
+    JOINT_ANGLE_CHANNELS,
+    SCAPULA_CHANNELS,
+    SCAPULA_X,
+    SCAPULA_Y,
+    SCAPULA_Z,
+    TIME,
+    UE_ADL_CONVENTION,
+)
 from schemas import ChannelSpec, SourceInfo
 
 DATASET_ID = "ue-adl"
@@ -31,11 +38,10 @@ ANGLE_COLUMNS: dict[str, str] = {
 }
 EXTRA_COLUMNS: dict[str, str] = {
     "Finger Velocity": "finger_speed",
-    "Scap_X": "scapula_x_deg",
-    "Scap_Y": "scapula_y_deg",
-    "Scap_Z": "scapula_z_deg",
+    "Scap_X": SCAPULA_X,
+    "Scap_Y": SCAPULA_Y,
+    "Scap_Z": SCAPULA_Z,
 }
-SCAPULA_CHANNELS: tuple[str, ...] = ("scapula_x_deg", "scapula_y_deg", "scapula_z_deg")
 #: 'Finger Velocity' units -> m/s. The database does not state the unit; its integral matches mm per frame
 #: (at 100 Hz, 1 mm/frame = 0.1 m/s).
 FINGER_SPEED_TO_M_S = 0.1
@@ -61,9 +67,9 @@ _DESCRIPTIONS = {
     "negative)",
     "wrist_flexion_deg": "UE_ADL 'wrist flexion-extension' as given",
     "wrist_deviation_deg": "UE_ADL 'wrist radial-ulnar deviation' as given",
-    "scapula_x_deg": "UE_ADL 'Scap_X' as given",
-    "scapula_y_deg": "UE_ADL 'Scap_Y' as given",
-    "scapula_z_deg": "UE_ADL 'Scap_Z' as given",
+    SCAPULA_X: "UE_ADL 'Scap_X' as given",
+    SCAPULA_Y: "UE_ADL 'Scap_Y' as given",
+    SCAPULA_Z: "UE_ADL 'Scap_Z' as given",
 }
 
 

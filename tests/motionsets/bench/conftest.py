@@ -8,8 +8,15 @@ from motionsets.episode import Episode
 from schemas import EpisodeMeta
 
 
-def make_episode(subject: str, rep: int, task: str = "reach_forward", n: int = 60, offset: float = 0.0,
-                 seed: int = 0, source: str = "real") -> Episode:
+def make_episode(
+    subject: str,
+    rep: int,
+    task: str = "reach_forward",
+    n: int = 60,
+    offset: float = 0.0,
+    seed: int = 0,
+    source: str = "real",
+) -> Episode:
     rng = np.random.default_rng(seed)
     s = np.linspace(0.0, 1.0, n)
     amp = 1.0 + 0.1 * rng.standard_normal()
@@ -21,9 +28,16 @@ def make_episode(subject: str, rep: int, task: str = "reach_forward", n: int = 6
     ch = dict(zip(SHOULDER_CHANNELS, (flex, abd, rot), strict=True))
     ch.update(dict(zip(ELBOW_CHANNELS, (elbow, pron), strict=True)))
     ch["time_s"] = np.arange(n) / 100.0
-    meta = EpisodeMeta(episode_id=f"{subject or 'syn'}_{task}_{rep}_{seed}", task=task, subject=subject,
-                       side="right", rep=rep, trial=rep, source=source,
-                       extra={"upper_arm_length_m": 0.3, "forearm_length_m": 0.25, "hand_length_m": 0.18})
+    meta = EpisodeMeta(
+        episode_id=f"{subject or 'syn'}_{task}_{rep}_{seed}",
+        task=task,
+        subject=subject,
+        side="right",
+        rep=rep,
+        trial=rep,
+        source=source,
+        extra={"upper_arm_length_m": 0.3, "forearm_length_m": 0.25, "hand_length_m": 0.18},
+    )
     return Episode(meta=meta, channels=ch)
 
 
@@ -42,11 +56,39 @@ def episode_factory():
     return make_episode
 
 
-UE_HEADER = ["Finger Velocity", "Scap_X", "Scap_Y", "Scap_Z", "Shoulder horiz abd-adduction",
-             "Shoulder flexion-extension", "Shoulder internal-external rotation", "elbow flexion-extension",
-             "forearm pronation-supination", "wrist flexion-extension", "wrist radial-ulnar deviation"]
-UE_TABLE = ["Participant", "Age", "Gender", "Height ", "Weight", "Injury", "Diagnosis", "HandednessScore", "LUA",
-            "LLA", "RUA", "RLA", "HandtoStart", "Task1", "Task2", "Task3", "Task4", "Notes"]
+UE_HEADER = [
+    "Finger Velocity",
+    "Scap_X",
+    "Scap_Y",
+    "Scap_Z",
+    "Shoulder horiz abd-adduction",
+    "Shoulder flexion-extension",
+    "Shoulder internal-external rotation",
+    "elbow flexion-extension",
+    "forearm pronation-supination",
+    "wrist flexion-extension",
+    "wrist radial-ulnar deviation",
+]
+UE_TABLE = [
+    "Participant",
+    "Age",
+    "Gender",
+    "Height ",
+    "Weight",
+    "Injury",
+    "Diagnosis",
+    "HandednessScore",
+    "LUA",
+    "LLA",
+    "RUA",
+    "RLA",
+    "HandtoStart",
+    "Task1",
+    "Task2",
+    "Task3",
+    "Task4",
+    "Notes",
+]
 
 
 def write_ue_adl_like(root, subjects=("QQB01", "QQB02", "QQB03"), trials=5, seed=3):
@@ -60,12 +102,35 @@ def write_ue_adl_like(root, subjects=("QQB01", "QQB02", "QQB03"), trials=5, seed
     ws = wb.active
     ws.append(UE_TABLE)
     for s in subjects:
-        ws.append([s, 25, "F", 1.70, 60.0, "No", "No", 30, 300, 240, 305, 245, "R", "Forward", "Across", "Drink",
-                   "Comb", None])
+        ws.append(
+            [
+                s,
+                25,
+                "F",
+                1.70,
+                60.0,
+                "No",
+                "No",
+                30,
+                300,
+                240,
+                305,
+                245,
+                "R",
+                "Forward",
+                "Across",
+                "Drink",
+                "Comb",
+                None,
+            ]
+        )
     wb.save(root / "ADLinfo.xlsx")
     rng = np.random.default_rng(seed)
     start = np.array([0, -13, -9, 5, -30, -40, -15, 70, -25, -40, 15], dtype=float)
-    ends = {"F": [0, 0, -9, 3, -5, -10, -5, 3, -22, -35, 15], "A": [0, 2, -8, 2, 15, -12, -5, 5, -25, -35, 15]}
+    ends = {
+        "F": [0, 0, -9, 3, -5, -10, -5, 3, -22, -35, 15],
+        "A": [0, 2, -8, 2, 15, -12, -5, 5, -25, -35, 15],
+    }
     for k, s in enumerate(subjects):
         for task in "FA":
             for trial in range(1, trials + 1):
@@ -106,14 +171,29 @@ def write_twin(subject: str, version: str = "1.0.0", start_m=(0.5, 0.02, -0.05),
             meta = ep.meta.model_copy(update={"episode_id": f"{subject}_{task}_{rep}", "extra": {}})
             episodes.append(Episode(meta=meta, channels=ep.channels))
     command = f"python -m generators.twins --subjects {subject}"
-    provenance = Provenance(command=command, config={}, seeds=[0], package_versions={}, code_revision="test",
-                            created_utc=datetime(2026, 1, 1, tzinfo=UTC))
-    variation = {"geometry": {"start_m": list(start_m)}, "twin_of": subject,
-                 "final_tracking_error_cm": {"reach_forward": 1.5, "reach_across": 2.5}}
-    return write_dataset(dataset_id=twin_id(subject), version=version, episodes=episodes,
-                         channels=specs((TIME, *SHOULDER_CHANNELS, *ELBOW_CHANNELS)), provenance=provenance,
-                         variation=variation, description=f"Test twin of {subject}.",
-                         angle_convention="motionsets-arm-v1")
+    provenance = Provenance(
+        command=command,
+        config={},
+        seeds=[0],
+        package_versions={},
+        code_revision="test",
+        created_utc=datetime(2026, 1, 1, tzinfo=UTC),
+    )
+    variation = {
+        "geometry": {"start_m": list(start_m)},
+        "twin_of": subject,
+        "final_tracking_error_cm": {"reach_forward": 1.5, "reach_across": 2.5},
+    }
+    return write_dataset(
+        dataset_id=twin_id(subject),
+        version=version,
+        episodes=episodes,
+        channels=specs((TIME, *SHOULDER_CHANNELS, *ELBOW_CHANNELS)),
+        provenance=provenance,
+        variation=variation,
+        description=f"Test twin of {subject}.",
+        angle_convention="motionsets-arm-v1",
+    )
 
 
 @pytest.fixture

@@ -16,7 +16,11 @@ from motionsets.bench.scenarios import ScenarioError
 from schemas.benchmark import read_benchmark_result
 
 REPO = Path(__file__).resolve().parents[3]
-QUICK = {"quick": True, "models": ["mean_posture", "ridge", "cnn_lstm"], "scenarios": ["human-avg", "human-sparse"]}
+QUICK = {
+    "quick": True,
+    "models": ["mean_posture", "ridge", "cnn_lstm"],
+    "scenarios": ["human-avg", "human-sparse"],
+}
 
 
 def _quiet(*a, **k):
@@ -31,14 +35,21 @@ def test_quick_run_writes_valid_records_and_reuses_them(ue_adl_like, tmp_path, m
     first = run(cfg, log=_quiet)
     assert not first["failed"]
     assert set(first["skipped"]) == set()  # only real scenarios were asked for
-    names = {f"{s}__{m}__{r}" for s in QUICK["scenarios"] for m in QUICK["models"] for r in ("onset", "absolute")}
+    names = {
+        f"{s}__{m}__{r}" for s in QUICK["scenarios"] for m in QUICK["models"] for r in ("onset", "absolute")
+    }
     assert set(first["results"]) == names
     rec = read_benchmark_result(result_path(out, "human-avg", "cnn_lstm", "onset"))
     assert rec.schema_version == "2.0"
     assert rec.test_subjects == ["QQB01", "QQB02", "QQB03"]
     assert rec.seeds == [0]
-    for key in ("elbow_rmse_deg", "elbow_flexion_rmse_deg", "forearm_pronation_rmse_deg", "elbow_flexion_r",
-                "reaching_error_cm"):
+    for key in (
+        "elbow_rmse_deg",
+        "elbow_flexion_rmse_deg",
+        "forearm_pronation_rmse_deg",
+        "elbow_flexion_r",
+        "reaching_error_cm",
+    ):
         assert key in rec.metrics and np.isfinite(rec.metrics[key].mean)
     rmse = rec.metrics["elbow_rmse_deg"]
     assert set(rmse.per_subject) == {"QQB01", "QQB02", "QQB03"}
@@ -47,8 +58,9 @@ def test_quick_run_writes_valid_records_and_reuses_them(ue_adl_like, tmp_path, m
     sparse = read_benchmark_result(result_path(out, "human-sparse", "ridge", "onset"))
     cross = sparse.metrics["elbow_rmse_deg"].cross_subject
     assert set(cross["QQB01"]) == {"QQB02", "QQB03"}  # trained on QQB01, tested on each other subject
-    assert sparse.metrics["elbow_rmse_deg"].per_subject["QQB01"] == pytest.approx(np.mean(list(
-        cross["QQB01"].values())))
+    assert sparse.metrics["elbow_rmse_deg"].per_subject["QQB01"] == pytest.approx(
+        np.mean(list(cross["QQB01"].values()))
+    )
     text = (out / "README.md").read_text()
     assert "## Results, onset angles" in text and "CNN-LSTM" in text
     assert (out / "figures" / "fig8_per_subject_rmse_onset.png").is_file()
@@ -76,8 +88,14 @@ def test_a_nan_model_fails_alone_and_finished_records_stay(ue_adl_like, tmp_path
 
     try:
         out = tmp_path / "lb"
-        cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(out), quick=True, references=["onset"],
-                                models=["ridge", "test_nan_lb"], scenarios=["human-avg"])
+        cfg = LeaderboardConfig(
+            real_dir=str(ue_adl_like),
+            out=str(out),
+            quick=True,
+            references=["onset"],
+            models=["ridge", "test_nan_lb"],
+            scenarios=["human-avg"],
+        )
         res = run(cfg, log=_quiet)
     finally:
         MODELS.pop("test_nan_lb")
@@ -90,11 +108,19 @@ def test_a_nan_model_fails_alone_and_finished_records_stay(ue_adl_like, tmp_path
 
 
 def test_absent_subject_and_synthetic_scenarios_are_explained(ue_adl_like, tmp_path):
-    cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(tmp_path / "lb"), quick=True, subjects=["ADL404"])
+    cfg = LeaderboardConfig(
+        real_dir=str(ue_adl_like), out=str(tmp_path / "lb"), quick=True, subjects=["ADL404"]
+    )
     with pytest.raises(ScenarioError, match="ADL404 absent.*QQB01, QQB02, QQB03"):
         run(cfg, log=_quiet)
-    cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(tmp_path / "lb2"), quick=True, models=["ridge"],
-                            references=["onset"], scenarios=["drl", "hybrid"])
+    cfg = LeaderboardConfig(
+        real_dir=str(ue_adl_like),
+        out=str(tmp_path / "lb2"),
+        quick=True,
+        models=["ridge"],
+        references=["onset"],
+        scenarios=["drl", "hybrid"],
+    )
     res = run(cfg, log=_quiet)
     assert set(res["skipped"]) == {"drl", "hybrid"}  # --quick: no twin of these made-up subjects, skipped
     assert f"`python -m generators.twins --real-dir {ue_adl_like}`" in res["skipped"]["drl"]
@@ -105,9 +131,28 @@ def test_absent_subject_and_synthetic_scenarios_are_explained(ue_adl_like, tmp_p
 def test_cli_quick_smoke(ue_adl_like, tmp_path):
     out = tmp_path / "cli"
     env = {**os.environ, "PYTHONPATH": str(REPO)}
-    p = subprocess.run([sys.executable, "-m", "motionsets.bench.leaderboard", "--quick", "--real-dir",
-                        str(ue_adl_like), "--out", str(out), "--models", "mean_posture", "ridge",
-                        "--scenarios", "human-avg"], capture_output=True, text=True, env=env, timeout=300, check=False)
+    p = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "motionsets.bench.leaderboard",
+            "--quick",
+            "--real-dir",
+            str(ue_adl_like),
+            "--out",
+            str(out),
+            "--models",
+            "mean_posture",
+            "ridge",
+            "--scenarios",
+            "human-avg",
+        ],
+        capture_output=True,
+        text=True,
+        env=env,
+        timeout=300,
+        check=False,
+    )
     assert p.returncode == 0, p.stderr
     config = json.loads(p.stdout.splitlines()[0])["config"]  # the resolved config comes first
     assert config["quick"] is True and config["subjects"] == ["QQB01", "QQB02", "QQB03"]
@@ -123,8 +168,14 @@ def _real_dir():
 @pytest.mark.slow
 @pytest.mark.skipif(_real_dir() is None, reason="UE_ADLdatabase not present (set MOTIONSETS_UE_ADL_DIR)")
 def test_quick_leaderboard_on_the_real_database(tmp_path):
-    cfg = LeaderboardConfig(real_dir=str(_real_dir()), out=str(tmp_path / "lb"), quick=True,
-                            models=["mean_posture", "ridge"], scenarios=["human-avg"], references=["onset"])
+    cfg = LeaderboardConfig(
+        real_dir=str(_real_dir()),
+        out=str(tmp_path / "lb"),
+        quick=True,
+        models=["mean_posture", "ridge"],
+        scenarios=["human-avg"],
+        references=["onset"],
+    )
     res = run(cfg, log=_quiet)
     ridge = res["results"]["human-avg__ridge__onset"].metrics
     # --quick makes folds for 3 subjects (each trained on the 11 others, 1 seed)
@@ -157,15 +208,19 @@ def test_shared_training_fits_once_workers_and_members_change_no_number(ue_adl_l
     for name, s in (("ridge", {}), ("cnn_lstm", settings)):
         run_job("human-avg", name, "onset", fws, [0], s, data, {}, log=_quiet, memo=memo)
     lines = []
-    combined = run_job("human-avg", "ensemble", "onset", fws, [0], ens_settings, data, {}, log=lines.append,
-                       memo=memo)
+    combined = run_job(
+        "human-avg", "ensemble", "onset", fws, [0], ens_settings, data, {}, log=lines.append, memo=memo
+    )
     assert any("no refit" in line for line in lines)
     refit = run_job("human-avg", "ensemble", "onset", fws, [0], ens_settings, data, {}, log=_quiet)
     assert combined.record.metrics["elbow_rmse_deg"].mean == pytest.approx(
-        refit.record.metrics["elbow_rmse_deg"].mean, rel=1e-6)
+        refit.record.metrics["elbow_rmse_deg"].mean, rel=1e-6
+    )
 
 
-def test_subjects_pick_the_test_folds_and_training_keeps_every_other_subject(ue_adl_like, make_twin, tmp_path):
+def test_subjects_pick_the_test_folds_and_training_keeps_every_other_subject(
+    ue_adl_like, make_twin, tmp_path
+):
     for s in ("QQB01", "QQB02", "QQB03"):
         make_twin(s)
     seen = []  # (training subjects, test subjects) of every fit
@@ -183,9 +238,16 @@ def test_subjects_pick_the_test_folds_and_training_keeps_every_other_subject(ue_
             return np.zeros((X.shape[0], 2))
 
     try:
-        cfg = LeaderboardConfig(real_dir=str(ue_adl_like), out=str(tmp_path / "lb"), models=["test_spy"],
-                                references=["onset"], seeds=[0], subjects=["QQB02"], workers=1,
-                                scenarios=["human-avg", "drl"])
+        cfg = LeaderboardConfig(
+            real_dir=str(ue_adl_like),
+            out=str(tmp_path / "lb"),
+            models=["test_spy"],
+            references=["onset"],
+            seeds=[0],
+            subjects=["QQB02"],
+            workers=1,
+            scenarios=["human-avg", "drl"],
+        )
         res = run(cfg, log=_quiet)
     finally:
         MODELS.pop("test_spy")
@@ -194,17 +256,21 @@ def test_subjects_pick_the_test_folds_and_training_keeps_every_other_subject(ue_
     assert human_avg == {"QQB01", "QQB03"}  # leave QQB02 out, train on everyone else
     assert drl == {None}  # the twins (no subject: synthetic) ...
     assert {str(r) for r in res["results"]["drl__test_spy__onset"].train_data} == {
-        f"reaching-ue-adl-qqb0{i}@1.0.0" for i in (1, 2, 3)}  # ... of every subject, not of QQB02 only
+        f"reaching-ue-adl-qqb0{i}@1.0.0" for i in (1, 2, 3)
+    }  # ... of every subject, not of QQB02 only
     for rec in res["results"].values():
         assert rec.test_subjects == ["QQB02"] and rec.config["folds"] == ["QQB02"]
 
 
-@pytest.mark.parametrize(("argv", "message"), [
-    (["--scenarios", "nope"], "scenarios: unknown scenario(s) ['nope']"),
-    (["--models", "nope"], "models: unknown model(s) ['nope']"),
-    (["--real-dir", "/no/such/folder"], "UE_ADLdatabase not found at /no/such/folder"),
-    (["--twins-version", "one"], "versions.twins: String should match pattern"),
-])
+@pytest.mark.parametrize(
+    ("argv", "message"),
+    [
+        (["--scenarios", "nope"], "scenarios: unknown scenario(s) ['nope']"),
+        (["--models", "nope"], "models: unknown model(s) ['nope']"),
+        (["--real-dir", "/no/such/folder"], "UE_ADLdatabase not found at /no/such/folder"),
+        (["--twins-version", "one"], "versions.twins: String should match pattern"),
+    ],
+)
 def test_bad_input_exits_2_with_one_message(argv, message, tmp_path, capsys):
     assert main([*argv, "--out", str(tmp_path / "lb"), "--quick"]) == 2
     err = capsys.readouterr().err.strip()

@@ -41,15 +41,25 @@ def test_nan_prediction_and_shape_mismatch_are_refused():
 
 def test_fingertip_zero_posture_and_forward_reach():
     # zero posture: arm hanging, fingertip straight below the shoulder at -(L_upper + L_distal)
-    np.testing.assert_allclose(fingertip_position_m([[0, 0, 0]], [0], 0.3, 0.25, 0.15), [[0, 0, -0.7]], atol=1e-12)
+    np.testing.assert_allclose(
+        fingertip_position_m([[0, 0, 0]], [0], 0.3, 0.25, 0.15), [[0, 0, -0.7]], atol=1e-12
+    )
     # shoulder flexed 90 deg, elbow straight: arm points forward (+x)
-    np.testing.assert_allclose(fingertip_position_m([[90, 0, 0]], [0], 0.3, 0.25, 0.15), [[0.7, 0, 0]], atol=1e-12)
+    np.testing.assert_allclose(
+        fingertip_position_m([[90, 0, 0]], [0], 0.3, 0.25, 0.15), [[0.7, 0, 0]], atol=1e-12
+    )
     # arm hanging, elbow flexed 90 deg: forearm forward, elbow at -0.3 z
-    np.testing.assert_allclose(fingertip_position_m([[0, 0, 0]], [90], 0.3, 0.25, 0.15), [[0.4, 0, -0.3]], atol=1e-12)
+    np.testing.assert_allclose(
+        fingertip_position_m([[0, 0, 0]], [90], 0.3, 0.25, 0.15), [[0.4, 0, -0.3]], atol=1e-12
+    )
     # right arm abducted 90 deg: points to the right (-y)
-    np.testing.assert_allclose(fingertip_position_m([[0, 90, 0]], [0], 0.3, 0.25, 0.15), [[0, -0.7, 0]], atol=1e-12)
+    np.testing.assert_allclose(
+        fingertip_position_m([[0, 90, 0]], [0], 0.3, 0.25, 0.15), [[0, -0.7, 0]], atol=1e-12
+    )
     # elbow flexed 90 deg + internal rotation 90 deg: forearm across the body (+y, medial for a right arm)
-    np.testing.assert_allclose(fingertip_position_m([[0, 0, 90]], [90], 0.3, 0.25, 0.15), [[0, 0.4, -0.3]], atol=1e-12)
+    np.testing.assert_allclose(
+        fingertip_position_m([[0, 0, 90]], [90], 0.3, 0.25, 0.15), [[0, 0.4, -0.3]], atol=1e-12
+    )
 
 
 def test_reaching_error_is_chord_of_elbow_error_at_reach_end():

@@ -8,9 +8,19 @@ from motionsets.bench.models import MODELS, BenchModel, ModelError, get_model, r
 from motionsets.bench.windows import WindowsError, make_windows
 from motionsets.channels import ELBOW_CHANNELS, SHOULDER_CHANNELS
 
-FAST = {"cnn_lstm": {"hidden": 16, "conv_channels": 8, "epochs": 40, "threads": 1, "train_stride": 5,
-                 "batch_size": 16, "lr": 3e-3},
-        "mlp": {"hidden": 32, "epochs": 80, "threads": 1}, "rbf": {"n_centres": 16}}
+FAST = {
+    "cnn_lstm": {
+        "hidden": 16,
+        "conv_channels": 8,
+        "epochs": 40,
+        "threads": 1,
+        "train_stride": 5,
+        "batch_size": 16,
+        "lr": 3e-3,
+    },
+    "mlp": {"hidden": 32, "epochs": 80, "threads": 1},
+    "rbf": {"n_centres": 16},
+}
 FAST["ensemble"] = {"member_settings": {k: FAST[k] for k in ("mlp", "cnn_lstm")}}
 
 
@@ -18,6 +28,7 @@ def _split(eps):
     tr = [e for e in eps if e.meta.subject != "S03" and e.meta.rep != 3]
     va = [e for e in eps if e.meta.subject != "S03" and e.meta.rep == 3]
     te = [e for e in eps if e.meta.subject == "S03"]
+
     def w(E):
         return make_windows(E, 20, 1, SHOULDER_CHANNELS, ELBOW_CHANNELS, "onset")
 
@@ -63,8 +74,14 @@ def test_mismatched_channels_between_train_and_test_are_refused(tiny_episodes):
     tr, va, _ = _split(tiny_episodes)
     m = get_model("ridge")
     m.fit(tr, va)
-    other = make_windows(tiny_episodes, 20, 1, ("shoulder_flexion_deg", "shoulder_rotation_deg",
-                                                "shoulder_abduction_deg"), ELBOW_CHANNELS, "onset")
+    other = make_windows(
+        tiny_episodes,
+        20,
+        1,
+        ("shoulder_flexion_deg", "shoulder_rotation_deg", "shoulder_abduction_deg"),
+        ELBOW_CHANNELS,
+        "onset",
+    )
     with pytest.raises(ModelError, match="do not match training"):
         m.predict_windows(other)
     absolute = make_windows(tiny_episodes, 20, 1, SHOULDER_CHANNELS, ELBOW_CHANNELS, "absolute")
@@ -137,7 +154,7 @@ def test_cnn_lstm_predict_hop_reads_the_same_network_inside_anchor_windows(tiny_
     Xn = torch.from_numpy(m._inputs(te.X))
     i = int(np.flatnonzero(back == 3)[0])
     with torch.no_grad():
-        step = m.net_(Xn[anchor[i]:anchor[i] + 1])[0, -1 - 3].numpy()
+        step = m.net_(Xn[anchor[i] : anchor[i] + 1])[0, -1 - 3].numpy()
     np.testing.assert_allclose(hopped[i], m.ys_.inverse(step[None].astype(np.float64))[0], atol=1e-4)
     with pytest.raises(ModelError, match="exceeds the window"):
         get_model("cnn_lstm", seed=0, **{**FAST["cnn_lstm"], "epochs": 1, "predict_hop": 99}).fit(tr, va)

@@ -17,16 +17,23 @@ SUBJECTS = ("S01", "S02", "S03")
 
 @pytest.fixture
 def data(episode_factory):
-    real = [episode_factory(s, t, task, seed=i) for i, (s, t, task) in enumerate(
-        (s, t, task) for s in SUBJECTS for t in range(1, 6) for task in ("reach_forward", "reach_across"))]
+    real = [
+        episode_factory(s, t, task, seed=i)
+        for i, (s, t, task) in enumerate(
+            (s, t, task) for s in SUBJECTS for t in range(1, 6) for task in ("reach_forward", "reach_across")
+        )
+    ]
     seg = {s: Segments(0.3, 0.25, 0.18) for s in SUBJECTS}
     return BenchData(real=real, real_ref=DatasetRef(dataset_id="ue-adl", version="1.0.0"), segments=seg)
 
 
 def _with_twins(data, episode_factory):
     for s in SUBJECTS:
-        eps = [episode_factory(None, k, task, seed=100 + k, source="synthetic")
-               for k in range(10) for task in ("reach_forward", "reach_across")]
+        eps = [
+            episode_factory(None, k, task, seed=100 + k, source="synthetic")
+            for k in range(10)
+            for task in ("reach_forward", "reach_across")
+        ]
         data.twins[s] = (DatasetRef(dataset_id=f"reaching-ue-adl-{s.lower()}", version="1.0.0"), eps)
     return data
 

@@ -14,8 +14,12 @@ W = 20
 @pytest.fixture(scope="module")
 def fitted(episode_factory):
     make_episode = episode_factory
-    eps = [make_episode(s, r, t, seed=i) for i, (s, r, t) in enumerate(
-        [(s, r, t) for s in ("A", "B") for r in (1, 2) for t in ("reach_forward", "reach_across")])]
+    eps = [
+        make_episode(s, r, t, seed=i)
+        for i, (s, r, t) in enumerate(
+            [(s, r, t) for s in ("A", "B") for r in (1, 2) for t in ("reach_forward", "reach_across")]
+        )
+    ]
     out = {}
     for ref in ("onset", "absolute"):
         w = make_windows(eps, W, 1, SHOULDER_CHANNELS, ELBOW_CHANNELS, ref)
@@ -43,6 +47,8 @@ def test_torchscript_export_roundtrip(fitted, tmp_path):
     x = np.stack([ep.channels[c] for c in SHOULDER_CHANNELS], 1)
     path = export_torchscript(m, W, tmp_path / "elbow.pt")
     loaded = torch.jit.load(str(path))
-    np.testing.assert_allclose(stream_episode(loaded, x), stream_episode(streaming_module(m, W), x), atol=1e-5)
+    np.testing.assert_allclose(
+        stream_episode(loaded, x), stream_episode(streaming_module(m, W), x), atol=1e-5
+    )
     lat = latency_ms(loaded, x)
     assert lat["n_samples"] == len(x) - 1 and lat["p99_ms"] > 0

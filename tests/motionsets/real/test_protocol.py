@@ -69,9 +69,16 @@ def test_start_posture_is_the_real_onset_posture_leaving_subjects_out():
     posture, subjects = pr.estimate_start_posture(episodes)
     assert tuple(posture) == pr.START_POSTURE_CHANNELS
     if subjects == tuple(f"ADL{i:03d}" for i in range(1, 13)):  # the 12 of the module doc: its numbers
-        assert posture == pytest.approx({"shoulder_flexion_deg": 43.7, "shoulder_abduction_deg": 17.0,
-                                         "shoulder_rotation_deg": -0.9, "elbow_flexion_deg": 69.7,
-                                         "forearm_pronation_deg": 27.5}, abs=0.15)
+        assert posture == pytest.approx(
+            {
+                "shoulder_flexion_deg": 43.7,
+                "shoulder_abduction_deg": 17.0,
+                "shoulder_rotation_deg": -0.9,
+                "elbow_flexion_deg": 69.7,
+                "forearm_pronation_deg": 27.5,
+            },
+            abs=0.15,
+        )
     left_out = subjects[0]
     without, others = pr.estimate_start_posture(episodes, exclude=(left_out,))
     assert others == subjects[1:]

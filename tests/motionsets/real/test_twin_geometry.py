@@ -22,9 +22,18 @@ def _reach(subject, task, trial, arm_m, start, target, time_s, lift=0.0):
     shape = minimum_jerk_shape(11)
     shape[:, 2] = lift * np.sin(np.pi * np.linspace(0, 1, 11))
     return MeasuredReach(
-        subject=subject, task=task, trial=trial, trial_id=f"{subject}_{task[6].upper()}R{trial}", arm_m=arm_m,
-        start_m=np.array(start), target_m=np.array(target), reach_fraction_of_arm=0.9 + 0.01 * trial,
-        movement_time_s=time_s, peak_speed_m_s=0.5 * arm_m, time_to_peak_fraction=0.4, shape=shape,
+        subject=subject,
+        task=task,
+        trial=trial,
+        trial_id=f"{subject}_{task[6].upper()}R{trial}",
+        arm_m=arm_m,
+        start_m=np.array(start),
+        target_m=np.array(target),
+        reach_fraction_of_arm=0.9 + 0.01 * trial,
+        movement_time_s=time_s,
+        peak_speed_m_s=0.5 * arm_m,
+        time_to_peak_fraction=0.4,
+        shape=shape,
     )
 
 
@@ -57,7 +66,9 @@ def test_statistics_of_the_other_subjects_by_hand(reaches):
     assert fwd.movement_time_cv == pytest.approx(np.median([np.std([1.0, 1.2], ddof=1) / 1.1, 0.0]), abs=1e-4)
     assert fwd.target_reach_fraction_of_arm == pytest.approx(0.915)
     assert fwd.peak_speed_fraction_of_arm_per_s == pytest.approx(0.5)
-    assert fwd.target_heading_deg == pytest.approx(np.median([np.degrees(np.arctan2(0.01, 0.4)), 0.0]), abs=0.01)
+    assert fwd.target_heading_deg == pytest.approx(
+        np.median([np.degrees(np.arctan2(0.01, 0.4)), 0.0]), abs=0.01
+    )
     # the path: A's mean lift 0.2, B's 0, pointwise median 0.1 at mid-movement
     assert np.array(fwd.path_shape)[5] == pytest.approx((0.5, 0.0, 0.1))
     residuals = dict(g.path_residuals["reach_forward"])
