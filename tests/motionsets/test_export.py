@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from datetime import UTC, datetime
 
+import datasets
+import minari
 import numpy as np
 import pytest
 
@@ -113,7 +115,6 @@ def hf_export(synthetic_ds, tmp_path_factory):
 
 
 def test_hf_export_loads_with_datasets_rows_and_values(synthetic_ds, hf_export, tmp_path):
-    datasets = pytest.importorskip("datasets")
     d = datasets.load_dataset(str(hf_export), cache_dir=str(tmp_path / "cache"))
     assert sorted(d) == ["test", "train"]
     assert d["train"].num_rows == 120 + 80 and d["test"].num_rows == 100
@@ -152,7 +153,6 @@ def test_hf_readme_has_hub_front_matter_and_reviews_clean(synthetic_ds, hf_expor
 
 
 def test_hf_export_without_splits_is_train_and_keeps_episode_metadata(real_ds, tmp_path):
-    datasets = pytest.importorskip("datasets")
     out = export(real_ds, "hf", tmp_path / "real", card=False)
     assert not (out / "README.md").exists()
     d = datasets.load_dataset(str(out), cache_dir=str(tmp_path / "cache"))
@@ -205,7 +205,6 @@ def minari_root(tmp_path, monkeypatch):
 
 
 def test_minari_export_loads_with_observations_actions_rewards(synthetic_ds, minari_root):
-    minari = pytest.importorskip("minari")
     out = export(synthetic_ds, "minari", minari_root)
     assert out == minari_root / "motionsets" / "reaching-circle8-h0_90-v1"
     d = minari.load_dataset("motionsets/reaching-circle8-h0_90-v1")
@@ -226,7 +225,6 @@ def test_minari_export_loads_with_observations_actions_rewards(synthetic_ds, min
 
 
 def test_minari_export_of_real_data_uses_next_elbow_angles_and_zero_reward(real_ds, minari_root):
-    minari = pytest.importorskip("minari")
     export(real_ds, "minari", minari_root, dataset_id="motionsets/ue-adl-test-v1")
     d = minari.load_dataset("motionsets/ue-adl-test-v1")
     assert d.total_steps == 59 + 89 and set(d.observation_space.keys()) == {"observation"}
@@ -237,7 +235,6 @@ def test_minari_export_of_real_data_uses_next_elbow_angles_and_zero_reward(real_
 
 
 def test_minari_export_never_overwrites_an_id_without_being_told(synthetic_ds, minari_root):
-    minari = pytest.importorskip("minari")
     out = export(synthetic_ds, "minari", minari_root)
     stamp = (out / "data" / "metadata.json").stat().st_mtime_ns
     with pytest.raises(ExportExistsError, match="already in"):
@@ -261,8 +258,6 @@ def test_lerobot_export_without_lerobot_names_the_venv_to_install(synthetic_ds, 
 
 
 def test_a_filtered_view_exports_only_its_episodes(synthetic_ds, minari_root, tmp_path):
-    datasets = pytest.importorskip("datasets")
-    minari = pytest.importorskip("minari")
     view = synthetic_ds.filter(episode_id=["ep001", "ep002"])
     out = export(view, "hf", tmp_path / "view")
     d = datasets.load_dataset(str(out), cache_dir=str(tmp_path / "cache"))
