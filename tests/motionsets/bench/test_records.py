@@ -1,4 +1,5 @@
-"""Benchmark records: the 2.0 metric model, and every committed (1.0) record still read, numbers unchanged."""
+"""Benchmark records: the 2.0 metric model; every committed record reads; a 1.0 record (golden files, as the
+leaderboard committed them before 2.0) still reads, numbers unchanged."""
 
 import json
 from pathlib import Path
@@ -9,6 +10,7 @@ from schemas import ArtifactValidationError, dump_json
 from schemas.benchmark import BenchmarkResult, Metric, read_benchmark_result, upgrade_v1
 
 COMMITTED = sorted((Path(__file__).resolve().parents[3] / "leaderboard" / "results").glob("*.json"))
+GOLDEN_V1 = sorted((Path(__file__).resolve().parent / "golden").glob("record_v1_*.json"))
 BASE = {
     "model": "ridge",
     "scenario": "human-avg",
@@ -29,14 +31,22 @@ def _flat_numbers(record: BenchmarkResult) -> dict[str, float]:
     return out
 
 
-@pytest.mark.parametrize("path", COMMITTED, ids=[p.stem for p in COMMITTED])
-def test_every_committed_record_reads_with_every_number_kept(path):
+@pytest.mark.parametrize("path", GOLDEN_V1, ids=[p.stem for p in GOLDEN_V1])
+def test_a_1_0_record_reads_with_every_number_kept(path):
     raw = json.loads(path.read_text())
+    assert raw["schema_version"] == "1.0"
     record = read_benchmark_result(path)
     assert record.schema_version == "2.0"
     flat = {k: v for k, v in raw["metrics"].items() if k != "n_folds"}
     assert _flat_numbers(record) == flat
     assert len(raw["config"]["folds"]) == raw["metrics"]["n_folds"]  # n_folds left: config.folds has it
+
+
+@pytest.mark.parametrize("path", COMMITTED, ids=[p.stem for p in COMMITTED])
+def test_every_committed_record_reads_as_written(path):
+    record = read_benchmark_result(path)
+    assert record.schema_version == "2.0"
+    assert json.loads(dump_json(record)) == json.loads(path.read_text())
 
 
 def test_committed_records_exist():
