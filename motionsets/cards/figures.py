@@ -94,7 +94,11 @@ class FigurePlan:
 
 
 def figure_plans(episodes, stats: DatasetStats) -> list[FigurePlan]:
-    """One plan per figure; the card's captions come from these, so they match the drawn figures."""
+    """One plan per figure; the card's captions come from these, so they match the drawn figures. None for a
+    dataset with neither angle channels nor fingertip paths: there is nothing to draw."""
+    with_paths = all(FINGERTIP_POS in ep.channels and POINT_POS in ep.channels for ep in episodes)
+    if not stats.angle_channels and not with_paths:
+        return []
     plans = []
     for group in figure_groups(stats):
         segs = _segments(episodes, stats, group.key)

@@ -308,3 +308,20 @@ def test_hash_digits_read_as_huge_exponents_do_not_crash_the_comparison():
 
     assert same_number("5e409", "5e409")
     assert not same_number("5e409", "6e409")
+
+
+def test_a_dataset_without_angle_channels_gets_a_card_without_figures(tmp_path):
+    from schemas import ChannelSpec
+
+    t = np.arange(50) / 100.0
+    episodes = [
+        Episode(
+            meta=EpisodeMeta(episode_id=f"ep{i}", task="reach", source="real", subject="S1"),
+            channels={"time_s": t, "hand_speed_m_s": np.abs(np.sin(t + i))},
+        )
+        for i in range(2)
+    ]
+    channels = [*specs(["time_s"]), ChannelSpec(name="hand_speed_m_s", unit="m/s", description="hand speed")]
+    path = publish_dataset("speeds", "1.0.0", episodes, channels, provenance(), root=tmp_path)
+    assert (path / "card.md").is_file() and not list((path / "figures").glob("*.png"))
+    assert cards.review(path / "card.md") == []
