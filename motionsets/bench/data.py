@@ -15,7 +15,6 @@ from __future__ import annotations
 from collections import defaultdict
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 from pydantic import BaseModel, ConfigDict, Field
@@ -43,7 +42,6 @@ __all__ = [
     "data_versions",
     "load_bench_data",
     "manifests_of",
-    "variation_of",
 ]
 
 #: The version of real data imported in memory (not a published dataset): its input checksum identifies it.
@@ -123,13 +121,6 @@ def _real_from_dir(real_dir: str | Path | None, notes: list[str]):
     )
 
 
-def variation_of(manifest: DatasetManifest) -> dict[str, Any]:
-    """A manifest's ``variation`` as plain JSON values, whether it is a typed model (a synthetic dataset's) or
-    the importer's mapping."""
-    v = manifest.variation
-    return v.model_dump(mode="json") if isinstance(v, BaseModel) else dict(v)
-
-
 def _checksum(ds) -> str:
     m = ds.manifest
     entry = m.files.get(m.storage.data_file) if m.files else None
@@ -138,7 +129,7 @@ def _checksum(ds) -> str:
 
 def _real_from_store(ds):
     segs = {}
-    for s, info in (variation_of(ds.manifest).get("subjects") or {}).items():
+    for s, info in (ds.manifest.variation_mapping().get("subjects") or {}).items():
         segs[s] = Segments(
             float(info["right_upper_arm_m"]),
             float(info["right_forearm_m"]),
@@ -198,7 +189,7 @@ def _load(dataset_id: str, version: str):
         DatasetRef(dataset_id=ds.dataset_id, version=ds.version),
         eps,
         _checksum(ds),
-        variation_of(ds.manifest),
+        ds.manifest.variation_mapping(),
     )
 
 

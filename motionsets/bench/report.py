@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from motionsets.bench.data import HAND_PER_HEIGHT, manifests_of, variation_of
+from motionsets.bench.data import HAND_PER_HEIGHT, manifests_of
 from motionsets.bench.scenarios import REAL_TASKS, SCENARIOS, SPARSE_TASK, TWIN_PREFIX, BenchData
 from motionsets.channels import TIME
 from motionsets.conventions import SIM_CONVENTION
@@ -351,7 +351,7 @@ def _twin_lines(refs: list[DatasetRef], manifests: dict[str, DatasetManifest], m
         head + f", made by `{one.provenance.command}` (for {one.dataset_id}@{one.version}; one run per "
         f'subject). Its manifest says: "{one.description}"'
     )
-    starts = [(variation_of(m).get("geometry") or {}).get("start_m") for m in found]
+    starts = [(m.variation_mapping().get("geometry") or {}).get("start_m") for m in found]
     starts = np.array([x for x in starts if x is not None], dtype=float)
     if starts.size:
         ahead, below = np.median(starts[:, 0]), -np.median(starts[:, 2])
@@ -361,7 +361,7 @@ def _twin_lines(refs: list[DatasetRef], manifests: dict[str, DatasetManifest], m
         )
     tracking: dict[str, list[float]] = defaultdict(list)
     for m in found:
-        for task, cm in (variation_of(m).get("final_tracking_error_cm") or {}).items():
+        for task, cm in (m.variation_mapping().get("final_tracking_error_cm") or {}).items():
             tracking[task].append(float(cm))
     if tracking:
         text += (
