@@ -158,15 +158,16 @@ def train_config_of(config: ReachingConfig) -> TrainConfig:
     return TrainConfig(total_steps=config.train_steps, seed=config.seed)
 
 
-def preflight(config: ReachingConfig, out: Path | None) -> Path:
+def preflight(config: ReachingConfig, out: Path | None, trained: TrainConfig | None) -> Path:
     """What the parsed config cannot say by itself, checked before any work: where the dataset goes (a valid,
     unused id and version in a writable root), that the policy file exists, and that the task lies inside the
-    policy's training distribution (unless a poor dataset is to be kept). Returns the dataset's folder."""
+    distribution the policy was ``trained`` on (unless a poor dataset is to be kept). Returns the dataset's
+    folder."""
     folder = check_publishable(config.resolved_dataset_id, config.version, out)
     if config.train_steps is None and config.policy is not None:
         check_policy_file(Path(config.policy))
     if config.thresholds.require_training_distribution and not config.keep_poor_quality:
-        outside = training_distribution_problems(config.task, policy_train_config(config))
+        outside = training_distribution_problems(config.task, trained)
         if outside:
             lines = "\n".join(f"  - {p}" for p in outside)
             raise PoorQualityError(
@@ -178,12 +179,15 @@ def preflight(config: ReachingConfig, out: Path | None) -> Path:
 
 def run(config: ReachingConfig, out: Path | None = None, command: str | None = None) -> Path:
     """Build the dataset of a parsed config and return its folder."""
-    # imported here, not at the top: they load mujoco and torch (seconds), which a mistyped option need not wait for
+    started = time.perf_counter()
+    trained = policy_train_config(config)
+    preflight(config, out, trained)
+    # imported after the checks, not at the top: they load mujoco and torch (seconds), which a mistyped option
+    # need not wait for
+    from generators.envs.reaching_v0 import OBSERVATION_SIZE
     from generators.policy_io import DeterministicActor, load_policy
     from generators.rollout import rollout, tracking_summary
 
-    started = time.perf_counter()
-    preflight(config, out)
     if config.train_steps is not None:
         from generators.train import run as train_policy
 
@@ -192,8 +196,6 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
         )
     else:
         policy_path = policy_path_of(config)
-    from generators.envs.reaching_v0 import OBSERVATION_SIZE
-
     policy, policy_provenance = load_policy(policy_path, expected_observation_size=OBSERVATION_SIZE)
     task = config.task
     records = rollout(DeterministicActor(policy), make_envs(config), seeds=config.seeds)
@@ -202,7 +204,7 @@ def run(config: ReachingConfig, out: Path | None = None, command: str | None = N
     quality = assess(
         episodes,
         task,
-        policy_train_config(config),
+        trained,
         config.thresholds,
         mean_palm_err_deg=summary["mean_palm_err_deg"],
         keep=config.keep_poor_quality,
@@ -304,25 +306,13 @@ def parse_config(args: argparse.Namespace) -> ReachingConfig:
 
 
 def command_of(args: argparse.Namespace) -> str:
-    """The command that remakes this dataset: the options given, in a canonical form (``--out`` left out)."""
-    parser = build_parser()
-    given = {
-        "--layout": args.layout,
-        "--reps": args.reps,
-        "--arm": args.arm,
-        "--seed": args.seed,
-        "--policy": args.policy,
-        "--train-steps": args.train_steps,
-        "--version": args.version,
-        "--dataset-id": args.dataset_id,
-        "--keep-poor-quality": args.keep_poor_quality,
-    }
-    options = {"--height": f"{args.height:.2f}"}
-    options |= {
-        flag: value
-        for flag, value in given.items()
-        if value != parser.get_default(flag.removeprefix("--").replace("-", "_"))
-    }
+    """The command that remakes this dataset: ``--height`` and every option given another value than its
+    default, in the parser's order (``--out`` left out: where it was written is not how it was made)."""
+    options: dict[str, object] = {"--height": f"{args.height:.2f}"}
+    for action in build_parser()._actions:
+        value = getattr(args, action.dest, None)
+        if action.dest not in ("help", "height", "out") and value != action.default:
+            options[action.option_strings[0]] = value
     return command_line(PROG, options)
 
 
@@ -332,7 +322,6 @@ def main(argv: list[str] | None = None) -> int:
     limit_threads()
     try:
         config = parse_config(args)
-        preflight(config, args.out)
         log.info("config: %s", config.model_dump_json())
         run(config, out=args.out, command=command_of(args))
     except (MotionsetsError, ValueError) as error:

@@ -19,18 +19,19 @@ comparing, and the card's checksum in the manifest with it. The creation time is
 from __future__ import annotations
 
 import argparse
+import contextlib
 import json
 import os
 import sys
 import tempfile
-from datetime import datetime
+from collections.abc import Iterator
 from pathlib import Path
 
 from generators.reaching import DATASET_VERSION, PROG, ReachingConfig
 from generators.reaching import run as build_dataset
 from motionsets.commands import command_line
 from motionsets.paths import CARD_FILENAME, MANIFEST_FILENAME, releases_dir
-from motionsets.store import DatasetExistsError
+from motionsets.store import DatasetExistsError, read_manifest
 from motionsets.threads import limit_threads
 from schemas.task import ReachingTask
 
@@ -81,9 +82,9 @@ def check_releases(shipped_root: Path) -> list[str]:
             if not shipped.is_dir():
                 problems.append(f"{shipped}: not shipped (run python -m generators.release)")
                 continue
-            created = json.loads((shipped / MANIFEST_FILENAME).read_text())["created_utc"]
-            os.environ["SOURCE_DATE_EPOCH"] = str(int(_utc_epoch(created)))
-            rebuilt = build_dataset(config, out=Path(tmp), command=release_command(config))
+            created = read_manifest(shipped).created_utc
+            with _source_date_epoch(int(created.timestamp())):
+                rebuilt = build_dataset(config, out=Path(tmp), command=release_command(config))
             want, got = _masked(shipped), _masked(rebuilt)
             for name in sorted(set(want) | set(got)):
                 if want.get(name) != got.get(name):
@@ -97,8 +98,18 @@ def check_releases(shipped_root: Path) -> list[str]:
     return problems
 
 
-def _utc_epoch(text: str) -> float:
-    return datetime.fromisoformat(text.replace("Z", "+00:00")).timestamp()
+@contextlib.contextmanager
+def _source_date_epoch(epoch: int) -> Iterator[None]:
+    """``$SOURCE_DATE_EPOCH`` set for the rebuild only (it pins the creation time a dataset records)."""
+    before = os.environ.get("SOURCE_DATE_EPOCH")
+    os.environ["SOURCE_DATE_EPOCH"] = str(epoch)
+    try:
+        yield
+    finally:
+        if before is None:
+            del os.environ["SOURCE_DATE_EPOCH"]
+        else:
+            os.environ["SOURCE_DATE_EPOCH"] = before
 
 
 def main(argv: list[str] | None = None) -> int:

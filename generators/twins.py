@@ -51,7 +51,7 @@ from pydantic import BaseModel, ConfigDict, Field
 import motionsets
 from generators.arm import JOINT_NAMES
 from generators.envs.reaching_v0 import OBSERVATION_SIZE, ReachingEnv
-from generators.policy_io import BUNDLED_POLICY, DeterministicActor, load_policy, read_provenance
+from generators.policy_io import BUNDLED_POLICY, DeterministicActor, load_policy
 from generators.quality import training_distribution_problems
 from generators.rollout import EpisodeRecord, rollout
 from generators.trajectory import PHASE_OUT
@@ -72,7 +72,7 @@ from motionsets.real.twin_geometry import (
 from motionsets.real.ue_adl import DATASET_ID as REAL_ID
 from motionsets.real.ue_adl import SubjectInfo, UEADLConfig, read_subjects
 from motionsets.real.ue_adl import run as publish_real
-from motionsets.store import DatasetExistsError, DatasetNotFoundError, check_publishable
+from motionsets.store import DatasetExistsError, DatasetNotFoundError, check_publishable, read_manifest
 from schemas import ArtifactValidationError, EpisodeMeta, MotionsetsError
 from schemas.layout import ArmGeometry, Target, TargetLayout, Timing
 from schemas.policy import TrainConfig
@@ -596,13 +596,13 @@ def run(config: TwinsConfig) -> list[Path]:
         todo.append(subject)
     plans = {s: plan_from_inputs(inputs, s, config) for s in todo}
     model, provenance = load_policy(Path(config.policy), OBSERVATION_SIZE)
-    policy_provenance = read_provenance(Path(config.policy))
-    train_config = policy_provenance.config if policy_provenance is not None else None
+    # load_policy hands the provenance back as JSON: its training config, parsed, says what the policy covers
+    train_config = TrainConfig.model_validate(provenance["config"]) if provenance is not None else None
     policy = DeterministicActor(model)
     paths = []
     for subject, plan in plans.items():
         path = build_twin(plan, inputs.subjects[subject], policy, provenance, config, train_config)
-        variation = motionsets.load(path).manifest.variation
+        variation = read_manifest(path).variation  # written just now: its files need no second hashing
         tracking = {t: f"{s.mean_error_cm:.2f}/{s.p95_error_cm:.2f}" for t, s in variation.tracking.items()}
         print(
             f"{subject}: {path}  out-phase tracking error mean/p95 (cm) {tracking}  pulled in (m) "

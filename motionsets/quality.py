@@ -15,9 +15,14 @@ from motionsets.channels import FINGERTIP_POS, POINT_POS, TARGET_ID
 JOINT_LIMIT_MARGIN_DEG = 0.5
 
 
+def tracking_error_m(fingertip_pos_m: np.ndarray, point_pos_m: np.ndarray) -> np.ndarray:
+    """Per-frame Euclidean distance between fingertip and point (m), shape (T,)."""
+    return np.linalg.norm(np.asarray(fingertip_pos_m, float) - np.asarray(point_pos_m, float), axis=-1)
+
+
 def tracking_errors_m(episodes: Sequence) -> tuple[np.ndarray, np.ndarray]:
     """The fingertip-to-point distance of every frame (m) and the target of that frame (0: the centre)."""
-    errors = [np.linalg.norm(e.channels[FINGERTIP_POS] - e.channels[POINT_POS], axis=1) for e in episodes]
+    errors = [tracking_error_m(e.channels[FINGERTIP_POS], e.channels[POINT_POS]) for e in episodes]
     targets = [np.asarray(e.channels[TARGET_ID]) for e in episodes]
     return np.concatenate(errors), np.concatenate(targets)
 

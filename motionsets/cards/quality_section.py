@@ -16,11 +16,14 @@ VERDICT_KEPT = "**Below the quality thresholds: published on request (`--keep-po
 
 @dataclass(frozen=True)
 class QualityView:
-    """What the card shows: the verdict, the problems, and rows of (measure, value, threshold)."""
+    """What the card shows: the verdict, the problems, and rows of (measure, value, threshold); ``quality`` as
+    the manifest records it and ``measured``, the same numbers recomputed from the data."""
 
     verdict: str
     problems: list[str]
     rows: list[tuple[str, str, str]]
+    quality: DatasetQuality
+    measured: dict[str, float | int | None]
 
 
 def recorded_quality(manifest: DatasetManifest) -> DatasetQuality | None:
@@ -91,15 +94,14 @@ def quality_view(manifest: DatasetManifest, episodes: Sequence) -> QualityView |
         verdict=VERDICT_KEPT if quality.problems else VERDICT_PASSED,
         problems=list(quality.problems),
         rows=rows,
+        quality=quality,
+        measured=m,
     )
 
 
-def recorded_vs_data(manifest: DatasetManifest, episodes: Sequence, tolerance: float = 1e-3) -> list[str]:
+def recorded_vs_data(view: QualityView, tolerance: float = 1e-3) -> list[str]:
     """Each quality number the manifest records that the data do not give (an edited manifest)."""
-    quality = recorded_quality(manifest)
-    if quality is None:
-        return []
-    m = measured(quality, episodes)
+    quality, m = view.quality, view.measured
     problems = []
     for name in ("mean_error_cm", "p95_error_cm", "worst_target_mean_error_cm", "joint_limit_fraction"):
         recorded = getattr(quality, name)

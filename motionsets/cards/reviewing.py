@@ -88,7 +88,7 @@ def _quality_problems(src: str, manifest, episodes, card_sections: dict, exp_sec
     view = quality_view(manifest, episodes)
     if view is None:
         return []
-    problems = [f"{src}: {p}" for p in recorded_vs_data(manifest, episodes)]
+    problems = [f"{src}: {p}" for p in recorded_vs_data(view)]
     if "Quality" in card_sections and view.verdict not in card_sections["Quality"][1]:
         problems.append(
             f"{src}:{card_sections['Quality'][0]}: the quality verdict is not the data's: {view.verdict!r}"

@@ -19,6 +19,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from motionsets.channels import FINGERTIP_POS, JOINT_ANGLE_CHANNELS, POINT_POS, TARGET_ID, TIME
+from motionsets.quality import tracking_error_m
 
 
 @dataclass(frozen=True)
@@ -83,11 +84,6 @@ def count_runs(mask: np.ndarray) -> int:
     if m.size == 0:
         return 0
     return int(m[0]) + int(np.count_nonzero(m[1:] & ~m[:-1]))
-
-
-def tracking_error_m(fingertip_pos_m: np.ndarray, point_pos_m: np.ndarray) -> np.ndarray:
-    """Per-frame Euclidean distance between fingertip and point (m), shape (T,)."""
-    return np.linalg.norm(np.asarray(fingertip_pos_m, float) - np.asarray(point_pos_m, float), axis=-1)
 
 
 def _channel_stats(chunks: list[np.ndarray]) -> ChannelStats:
